@@ -1,0 +1,152 @@
+"""CF-1.11 netCDF output of one run, written atomically.
+
+Layout (the names are the contract):
+
+- ``time``: output times [s], with ``crest_elevation``, ``crest_x`` and, where there is a
+  structure, ``runup`` (see :mod:`isph.diagnostics` for what each measures);
+- ``snapshot_time`` x ``particle``: ``x``, ``z``, ``u``, ``w``, ``p``, ``rho``, and
+  ``kind(particle)`` (0 fluid, 1 wall, 2 dummy);
+- ``step``: ``step_time``, ``dt``, ``ppe_iterations``, ``ppe_residual``, ``n_free_surface``;
+- global attributes: every scene parameter (``scene_*``), the scene as YAML, ``max_runup``,
+  ``status``, ``status_reason``, counts, ``wall_time_s`` and provenance.
+"""
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+import yaml
+
+from . import __version__
+from .operators import DUMMY, FLUID, WALL
+from .provenance import attributes as provenance
+
+CF_GLOBAL = {
+    "Conventions": "CF-1.11",
+    "title": "ISPH simulation of a solitary wave in a numerical flume",
+    "institution": "isph-runup project",
+    "source": f"isph {__version__}: incompressible SPH after Memarzadeh & Hejazi (2012)",
+    "references": "Memarzadeh, R. and Hejazi, K. (2012), ISPH numerical modeling of nonlinear wave "
+                  "run-up on steep slopes, Journal of the Persian Gulf 3(10); Shao, S. and Lo, E. "
+                  "(2003), Advances in Water Resources 26, 787-800",
+}
+
+
+def _var(dims, data, units, long_name, standard_name=None, **extra):
+    attrs = {"units": units, "long_name": long_name}
+    if standard_name:
+        attrs["standard_name"] = standard_name
+    attrs.update(extra)
+    return xr.Variable(dims, np.asarray(data), attrs)
+
+
+def _scene_attributes(scene) -> dict:
+    out = {}
+    for key, value in scene.to_dict().items():
+        if isinstance(value, dict):
+            for sub, v in value.items():
+                out[f"scene_{key}_{sub}"] = v
+        else:
+            out[f"scene_{key}"] = value
+    for k, v in list(out.items()):
+        if isinstance(v, (list, tuple)):
+            out[k] = np.asarray(v, dtype=float) if len(v) else "none"
+        elif isinstance(v, bool):
+            out[k] = int(v)
+    out["scene_yaml"] = yaml.safe_dump(scene.to_dict(), sort_keys=False)
+    return out
+
+
+def build_dataset(scene, flume, state, rec) -> xr.Dataset:
+    """Gather a finished (or stopped) run into a Dataset."""
+    n_time = len(rec.time)
+    time = _var(("time",), np.asarray(rec.time, float), "s", "time since the start of the run",
+                "time", axis="T")
+    data = {
+        "crest_elevation": _var(("time",), rec.crest_elevation, "m",
+                                "highest free-surface elevation above still water over the flat "
+                                "part of the flume (fluid fraction 1/2 level)"),
+        "crest_x": _var(("time",), rec.crest_x, "m", "position of the crest along the flume"),
+    }
+    if flume.theta is not None:
+        data["runup"] = _var(("time",), rec.runup[:n_time], "m",
+                             "run-up: elevation above still water of the upper end of the wet "
+                             "stretch of the structure face connected to the toe")
+    n_snap = len(rec.snapshot_time)
+    n = state.x.shape[0]
+    snap_names = {
+        "x": ("m", "horizontal particle position", None),
+        "z": ("m", "vertical particle position above the bed", None),
+        "u": ("m s-1", "horizontal particle velocity", "sea_water_x_velocity"),
+        "w": ("m s-1", "vertical particle velocity", "upward_sea_water_velocity"),
+        "p": ("Pa", "particle pressure above atmospheric", "sea_water_pressure_due_to_sea_water"),
+        "rho": ("kg m-3", "particle kernel-summation density", "sea_water_density"),
+    }
+    for k, (units, long_name, std) in snap_names.items():
+        arr = np.asarray(rec.snapshots[k], float).reshape(n_snap, n)
+        data[k] = _var(("snapshot_time", "particle"), arr, units, long_name, std)
+    data["kind"] = _var(("particle",), state.kind.astype(np.int8), "1", "particle kind",
+                        flag_values=np.array([FLUID, WALL, DUMMY], np.int8),
+                        flag_meanings="fluid wall dummy")
+    del data["kind"].attrs["units"]
+    data["step_time"] = _var(("step",), rec.step_time, "s", "time at the end of the step")
+    data["dt"] = _var(("step",), rec.dt, "s", "time step")
+    data["ppe_iterations"] = _var(("step",), np.asarray(rec.ppe_iterations, np.int32), "1",
+                                  "iterations of the pressure Poisson solver")
+    data["ppe_residual"] = _var(("step",), rec.ppe_residual, "1",
+                                "final relative residual of the pressure Poisson solve")
+    data["n_free_surface"] = _var(("step",), np.asarray(rec.n_free_surface, np.int32), "1",
+                                  "number of free-surface particles (Eq. 19)")
+    coords = {
+        "time": time,
+        "snapshot_time": _var(("snapshot_time",), np.asarray(rec.snapshot_time, float), "s",
+                              "time of the particle snapshot", axis="T"),
+        "particle": _var(("particle",), np.arange(n, dtype=np.int32), "1", "particle number"),
+        "step": _var(("step",), np.arange(1, len(rec.dt) + 1, dtype=np.int32), "1", "step number"),
+    }
+    runup = np.asarray(rec.runup, float)
+    attrs = dict(CF_GLOBAL)
+    attrs.update(_scene_attributes(scene))
+    attrs.update({
+        "max_runup": float(np.nanmax(runup)) if runup.size and np.isfinite(runup).any() else np.nan,
+        "status": rec.status,
+        "status_reason": rec.status_reason or "none",
+        "n_particles": int(n),
+        "n_fluid_particles": int(np.count_nonzero(state.kind == FLUID)),
+        "n_steps": int(rec.n_steps),
+        "wall_time_s": float(rec.wall_time_s),
+        "flume_toe_x": float(flume.x_toe),
+        "flume_initial_crest_x": float(flume.crest_x),
+        "structure_top_z": float(flume.z_top),
+    })
+    attrs.update(provenance())
+    if flume.theta is None:
+        attrs["comment"] = "flat flume: no structure, so no run-up; max_runup is NaN"
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def write_netcdf(ds: xr.Dataset, path) -> Path:
+    """Write ``ds`` to ``path`` through a temporary file in the same folder and an atomic
+    rename, so an interrupted write never leaves a truncated file under the final name."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    encoding = {name: {"_FillValue": None} for name in list(ds.coords) + list(ds.data_vars)
+                if ds[name].dtype.kind == "f" or name in ds.coords}
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
+    os.close(fd)
+    try:
+        ds.to_netcdf(tmp, format="NETCDF4", engine="netcdf4", encoding=encoding)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def read_netcdf(path) -> xr.Dataset:
+    """Open a run's file (loaded into memory, file closed)."""
+    with xr.open_dataset(path) as ds:
+        return ds.load()

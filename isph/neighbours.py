@@ -1,0 +1,98 @@
+"""Cell-linked-list neighbour search (counting sort), rebuilt every step.
+
+The result is a compressed list: the neighbours of particle i are
+``index[start[i]:start[i + 1]]``, every j != i with |r_i - r_j| < radius. Order within a
+particle's list is by cell, then by particle number, so a build is deterministic.
+"""
+import numpy as np
+
+from ._jit import parallel, prange, serial
+
+
+@serial
+def _cell_of(x, z, xmin, zmin, size, ncx, ncz):
+    cx = int((x - xmin) / size)
+    cz = int((z - zmin) / size)
+    cx = min(max(cx, 0), ncx - 1)
+    cz = min(max(cz, 0), ncz - 1)
+    return cx, cz
+
+
+@serial
+def build_cells(x, z, size):
+    """Counting sort of particles into square cells of edge ``size`` [m].
+
+    Returns (xmin, zmin, ncx, ncz, cell_start, order): the particles of cell c = cx + ncx*cz
+    are ``order[cell_start[c]:cell_start[c + 1]]``.
+    """
+    n = x.shape[0]
+    xmin = x.min() - 1e-9 * size
+    zmin = z.min() - 1e-9 * size
+    ncx = int((x.max() - xmin) / size) + 1
+    ncz = int((z.max() - zmin) / size) + 1
+    counts = np.zeros(ncx * ncz + 1, dtype=np.int64)
+    cell = np.empty(n, dtype=np.int64)
+    for i in range(n):
+        cx, cz = _cell_of(x[i], z[i], xmin, zmin, size, ncx, ncz)
+        c = cx + ncx * cz
+        cell[i] = c
+        counts[c + 1] += 1
+    cell_start = np.cumsum(counts)
+    fill = cell_start[:-1].copy()
+    order = np.empty(n, dtype=np.int64)
+    for i in range(n):
+        c = cell[i]
+        order[fill[c]] = i
+        fill[c] += 1
+    return xmin, zmin, ncx, ncz, cell_start, order
+
+
+@parallel
+def _count(x, z, radius2, xmin, zmin, size, ncx, ncz, cell_start, order):
+    n = x.shape[0]
+    counts = np.zeros(n, dtype=np.int64)
+    for i in prange(n):
+        cx, cz = _cell_of(x[i], z[i], xmin, zmin, size, ncx, ncz)
+        k = 0
+        for bz in range(max(cz - 1, 0), min(cz + 2, ncz)):
+            for bx in range(max(cx - 1, 0), min(cx + 2, ncx)):
+                c = bx + ncx * bz
+                for s in range(cell_start[c], cell_start[c + 1]):
+                    j = order[s]
+                    dx = x[i] - x[j]
+                    dz = z[i] - z[j]
+                    if j != i and dx * dx + dz * dz < radius2:
+                        k += 1
+        counts[i] = k
+    return counts
+
+
+@parallel
+def _fill(x, z, radius2, xmin, zmin, size, ncx, ncz, cell_start, order, start, index):
+    n = x.shape[0]
+    for i in prange(n):
+        cx, cz = _cell_of(x[i], z[i], xmin, zmin, size, ncx, ncz)
+        k = start[i]
+        for bz in range(max(cz - 1, 0), min(cz + 2, ncz)):
+            for bx in range(max(cx - 1, 0), min(cx + 2, ncx)):
+                c = bx + ncx * bz
+                for s in range(cell_start[c], cell_start[c + 1]):
+                    j = order[s]
+                    dx = x[i] - x[j]
+                    dz = z[i] - z[j]
+                    if j != i and dx * dx + dz * dz < radius2:
+                        index[k] = j
+                        k += 1
+
+
+def neighbour_list(x, z, radius):
+    """All pairs closer than ``radius`` [m]; returns (start, index) as described above."""
+    x = np.ascontiguousarray(x, dtype=np.float64)
+    z = np.ascontiguousarray(z, dtype=np.float64)
+    xmin, zmin, ncx, ncz, cell_start, order = build_cells(x, z, radius)
+    counts = _count(x, z, radius * radius, xmin, zmin, radius, ncx, ncz, cell_start, order)
+    start = np.zeros(x.shape[0] + 1, dtype=np.int64)
+    np.cumsum(counts, out=start[1:])
+    index = np.empty(start[-1], dtype=np.int64)
+    _fill(x, z, radius * radius, xmin, zmin, radius, ncx, ncz, cell_start, order, start, index)
+    return start, index

@@ -1,0 +1,188 @@
+"""SPH operators: one gather function per physical term of the paper.
+
+Every function loops over its destination particles i (in parallel) and gathers from their
+neighbours j; nothing is scattered. Arguments are ordered destination/source arrays first,
+then the neighbour list, then constants. Positions in m, velocities in m/s, pressure in Pa,
+densities in kg/m^3, particle mass per unit width in kg/m (2-D).
+
+Particle kinds: FLUID, WALL (one line of particles on each solid surface) and DUMMY (two lines
+behind each wall, each mirroring the pressure of its wall particle ``parent[j]``).
+"""
+import math
+
+import numpy as np
+
+from ._jit import parallel, prange
+from .kernels import grad_w, kernel_w
+
+FLUID = 0
+WALL = 1
+DUMMY = 2
+
+
+@parallel
+def density_summation(x, z, start, index, mass, h):
+    """Kernel-summation density rho_i = sum_j m_j W(|r_i - r_j|, h) over all particle kinds,
+    the particle itself included [kg/m^3].
+
+    This is the paper's per-step density allocation (Eq. 4) when called at r^n and the
+    intermediate density (Eq. 8) when called at the predicted positions r*.
+    """
+    n = x.shape[0]
+    rho = np.empty(n)
+    w0 = kernel_w(0.0, h)
+    for i in prange(n):
+        s = w0
+        for k in range(start[i], start[i + 1]):
+            j = index[k]
+            s += kernel_w(math.sqrt((x[i] - x[j]) ** 2 + (z[i] - z[j]) ** 2), h)
+        rho[i] = mass * s
+    return rho
+
+
+@parallel
+def viscous_acceleration(x, z, u, w, rho, kind, start, index, mass, mu, h, eta):
+    """Laminar viscous term (mu/rho) lap(u) of Eq. 18 [m/s^2] for every FLUID particle
+    (zero for walls and dummies, which do not move):
+
+        sum_j 4 m_j (mu_i + mu_j) r_ij . grad_i W_ij / ((rho_i + rho_j)^2 (|r_ij|^2 + eta^2)) u_ij
+
+    with a uniform dynamic viscosity mu [Pa s] and eta = 0.1 h [m]. Walls carry u = 0, which
+    makes this the no-slip condition.
+    """
+    n = x.shape[0]
+    ax = np.zeros(n)
+    az = np.zeros(n)
+    for i in prange(n):
+        if kind[i] != FLUID:
+            continue
+        sx = 0.0
+        sz = 0.0
+        for k in range(start[i], start[i + 1]):
+            j = index[k]
+            dx = x[i] - x[j]
+            dz = z[i] - z[j]
+            gx, gz = grad_w(dx, dz, h)
+            rs = rho[i] + rho[j]
+            f = 4.0 * mass * 2.0 * mu * (dx * gx + dz * gz) / (rs * rs * (dx * dx + dz * dz + eta * eta))
+            sx += f * (u[i] - u[j])
+            sz += f * (w[i] - w[j])
+        ax[i] = sx
+        az[i] = sz
+    return ax, az
+
+
+@parallel
+def pressure_gradient(x, z, p, rho, kind, parent, free_surface, start, index, mass, h):
+    """Symmetric pressure gradient (1/rho_i) grad P_i of Eq. 16 [m/s^2] for FLUID particles:
+
+        sum_j m_j (P_j / rho_j^2 + P_i / rho_i^2) grad_i W_ij
+
+    A dummy particle carries the pressure of its wall particle ``parent[j]`` (Section 3.2).
+    Free-surface particles take twice the sum (Section 3.1), which makes up for their missing
+    neighbours. Walls and dummies get zero.
+    """
+    n = x.shape[0]
+    gxo = np.zeros(n)
+    gzo = np.zeros(n)
+    for i in prange(n):
+        if kind[i] != FLUID:
+            continue
+        pi = p[i] / (rho[i] * rho[i])
+        sx = 0.0
+        sz = 0.0
+        for k in range(start[i], start[i + 1]):
+            j = index[k]
+            pj = p[parent[j]] / (rho[j] * rho[j])
+            gx, gz = grad_w(x[i] - x[j], z[i] - z[j], h)
+            sx += mass * (pj + pi) * gx
+            sz += mass * (pj + pi) * gz
+        if free_surface[i]:
+            sx *= 2.0
+            sz *= 2.0
+        gxo[i] = sx
+        gzo[i] = sz
+    return gxo, gzo
+
+
+@parallel
+def laplacian_coefficients(x, z, rho, start, index, mass, h, eta):
+    """Pair coefficients A_ij of the pressure Laplacian of Eq. 17 [m^3/kg per m^2 ... 1/(kg/m)]:
+
+        lap_i(P) = sum_j A_ij (P_i - P_j),
+        A_ij = m_j 8 / (rho_i + rho_j)^2 * r_ij . grad_i W_ij / (|r_ij|^2 + eta^2)  (<= 0).
+
+    Returned aligned with ``index`` (one value per neighbour entry).
+    """
+    n = x.shape[0]
+    a = np.empty(index.shape[0])
+    for i in prange(n):
+        for k in range(start[i], start[i + 1]):
+            j = index[k]
+            dx = x[i] - x[j]
+            dz = z[i] - z[j]
+            gx, gz = grad_w(dx, dz, h)
+            rs = rho[i] + rho[j]
+            a[k] = mass * 8.0 / (rs * rs) * (dx * gx + dz * gz) / (dx * dx + dz * dz + eta * eta)
+    return a
+
+
+@parallel
+def apply_laplacian(p, start, index, coeff):
+    """lap_i(P) = sum_j A_ij (P_i - P_j) of Eq. 17 for a given pressure field [Pa m^3/kg / m^2]."""
+    n = start.shape[0] - 1
+    out = np.empty(n)
+    for i in prange(n):
+        s = 0.0
+        for k in range(start[i], start[i + 1]):
+            s += coeff[k] * (p[i] - p[index[k]])
+        out[i] = s
+    return out
+
+
+@parallel
+def corrected_pressure_gradient(x, z, p, rho, kind, parent, free_surface, start, index, mass, h,
+                                rho_ref, gx_in, gz_in):
+    """Kernel-corrected pressure gradient for FREE-SURFACE particles (an option replacing the
+    doubled Eq. 16 of Section 3.1; Bonet & Lok 1999 renormalisation):
+
+        (1/rho) grad P_i = B_i^-1 sum_j V_j (P_j - P_i) grad_i W_ij / rho_ref,
+        B_i = sum_j V_j grad_i W_ij (x) (r_j - r_i),   V_j = m_j / rho_j,
+
+    exact for a linear pressure field whatever the particle arrangement, so a hydrostatic field
+    exerts no sideways force on a displaced surface particle. Other particles keep the values
+    passed in (gx_in, gz_in); a surface particle whose B_i is near-singular (a splash with too
+    few neighbours) keeps its passed-in value too.
+    """
+    n = x.shape[0]
+    gxo = gx_in.copy()
+    gzo = gz_in.copy()
+    for i in prange(n):
+        if kind[i] != FLUID or not free_surface[i]:
+            continue
+        b11 = 0.0
+        b12 = 0.0
+        b21 = 0.0
+        b22 = 0.0
+        sx = 0.0
+        sz = 0.0
+        for k in range(start[i], start[i + 1]):
+            j = index[k]
+            dx = x[i] - x[j]
+            dz = z[i] - z[j]
+            gx, gz = grad_w(dx, dz, h)
+            v = mass / rho[j]
+            b11 -= v * gx * dx
+            b12 -= v * gx * dz
+            b21 -= v * gz * dx
+            b22 -= v * gz * dz
+            dp = p[parent[j]] - p[i]
+            sx += v * dp * gx
+            sz += v * dp * gz
+        det = b11 * b22 - b12 * b21
+        if det < 0.1:
+            continue
+        # solve B g = s  (B[a, b] = sum V (gradW)_a (r_j - r_i)_b, so s = B grad P)
+        gxo[i] = (b22 * sx - b12 * sz) / det / rho_ref
+        gzo[i] = (-b21 * sx + b11 * sz) / det / rho_ref
+    return gxo, gzo

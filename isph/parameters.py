@@ -1,0 +1,243 @@
+"""Scene parameters: the keys of a scene file, their units and allowed ranges, and validation.
+
+Every key is checked before any computation starts; a bad one raises :class:`SceneError`
+naming the key, the value given and what is allowed. The table ``KEYS`` is the single source
+of the documentation printed by ``python -m isph keys`` and copied into the README.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import yaml
+
+from .theory import SOLITARY_LIMIT
+
+STRUCTURES = ("1:1", "2:1", "4:1", "8:1", "vertical", "none")
+VELOCITY_PROFILES = ("paper", "steady")
+PPE_SOLVERS = ("bicgstab", "direct")
+SURFACE_GRADIENTS = ("doubled", "corrected")
+
+
+class SceneError(ValueError):
+    """A scene key is missing, unknown or out of its allowed range."""
+
+
+# key: (unit, allowed range as text, default or REQUIRED, description)
+REQUIRED = object()
+KEYS = {
+    "dr": ("m", "0 < dr <= depth/4", REQUIRED, "initial particle spacing"),
+    "depth": ("m", "0 < depth <= 100", REQUIRED, "still-water depth d"),
+    "wave.amplitude": ("m", f"0 <= amplitude <= {SOLITARY_LIMIT} * depth", 0.0,
+                       "solitary-wave amplitude a; 0 (or no `wave`) is still water"),
+    "wave.velocity": ("-", "paper | steady", "paper",
+                      "initial velocity: Eq. 22 u = eta sqrt(g/d) (paper) or u = c eta/(d+eta) (steady)"),
+    "wave.crest_x": ("m", "auto | 0 < crest_x < flume length", "auto",
+                     "initial crest position; auto: where the tail is below 1 % of a at the end wall"),
+    "structure": ("-", " | ".join(STRUCTURES), REQUIRED,
+                  "plane structure at the right end, slope vertical:horizontal; none: flat flume"),
+    "structure_height": ("m", "auto | structure_height > 0", "auto",
+                         "crest of the structure above still water; auto: 4 a + 3 dr (at least d/2)"),
+    "flume_length": ("m", "auto | flume_length >= 4 dr", "auto",
+                     "left wall to the structure's toe (or to the right end wall for none); see README"),
+    "t_end": ("s", "0 < t_end <= 1000", REQUIRED, "simulated time"),
+    "dt": ("s", "0 < dt <= 0.1 | cfl", REQUIRED, "fixed time step, or cfl for the Courant limit of Eq. 20"),
+    "cfl": ("-", "0 < cfl <= 1", 0.1, "Courant number C of Eq. 20 (dt = C dr / u_max), with dt: cfl"),
+    "dt_max": ("s", "0 < dt_max <= 0.1", 0.001, "largest step with dt: cfl"),
+    "snapshots": ("s", "each 0 <= t <= t_end", [], "times at which every particle's state is written"),
+    "output_interval": ("s", "0 < output_interval <= t_end", 0.01,
+                        "interval of the time series (crest, run-up)"),
+    "beta": ("-", "0.8 < beta < 0.99", 0.97, "free-surface parameter of Eq. 19"),
+    "h_over_dr": ("-", "1 <= h_over_dr <= 2", 1.2, "smoothing length h / dr"),
+    "viscosity": ("m2/s", "0 <= viscosity <= 0.01", 1.0e-6, "kinematic viscosity nu"),
+    "density": ("kg/m3", "0 < density <= 1e5", 1000.0, "reference density rho0"),
+    "gravity": ("m/s2", "0 < gravity <= 100", 9.81, "gravitational acceleration g"),
+    "free_surface_gradient": ("-", "doubled | corrected", "doubled",
+                              "surface particles: twice Eq. 16 (paper, Section 3.1) or a "
+                              "kernel-corrected gradient (not the paper's)"),
+    "density_relaxation": ("-", "0 <= density_relaxation <= 1", 0.0,
+                           "alpha of the PPE density-error relaxation (0: the paper's source)"),
+    "ppe.solver": ("-", " | ".join(PPE_SOLVERS), "bicgstab",
+                   "PPE solver: Jacobi-preconditioned BiCGSTAB, or SuperLU (direct)"),
+    "ppe.rtol": ("-", "0 < rtol <= 1e-3", 1.0e-8, "relative residual at which the PPE solve stops"),
+    "ppe.max_iter": ("-", "1 <= max_iter <= 100000", 2000, "iteration limit of the PPE solve"),
+    "name": ("-", "any text", "", "a label carried into the output"),
+}
+
+
+@dataclass(frozen=True)
+class Scene:
+    """A validated scene. Lengths in m, times in s; see ``KEYS`` for every field."""
+    dr: float
+    depth: float
+    structure: str
+    t_end: float
+    dt: float | str
+    amplitude: float = 0.0
+    velocity: str = "paper"
+    crest_x: float | str = "auto"
+    structure_height: float | str = "auto"
+    flume_length: float | str = "auto"
+    cfl: float = 0.1
+    dt_max: float = 0.001
+    snapshots: tuple = field(default_factory=tuple)
+    output_interval: float = 0.01
+    beta: float = 0.97
+    h_over_dr: float = 1.2
+    viscosity: float = 1.0e-6
+    density: float = 1000.0
+    gravity: float = 9.81
+    free_surface_gradient: str = "doubled"
+    density_relaxation: float = 0.0
+    ppe_solver: str = "bicgstab"
+    ppe_rtol: float = 1.0e-8
+    ppe_max_iter: int = 2000
+    name: str = ""
+
+    @property
+    def h(self) -> float:
+        return self.h_over_dr * self.dr
+
+    def to_dict(self) -> dict:
+        """Nested form, as in a scene file (round-trips through :func:`scene_from_dict`)."""
+        d = asdict(self)
+        out = {k: d[k] for k in ("dr", "depth", "structure", "structure_height", "flume_length",
+                                 "t_end", "dt", "cfl", "dt_max", "output_interval", "beta",
+                                 "h_over_dr", "viscosity", "density", "gravity",
+                                 "free_surface_gradient", "density_relaxation", "name")}
+        out["snapshots"] = list(d["snapshots"])
+        out["wave"] = {"amplitude": d["amplitude"], "velocity": d["velocity"], "crest_x": d["crest_x"]}
+        out["ppe"] = {"solver": d["ppe_solver"], "rtol": d["ppe_rtol"], "max_iter": d["ppe_max_iter"]}
+        return out
+
+
+def _fail(key, value, allowed):
+    raise SceneError(f"scene key '{key}' = {value!r} is not allowed: {allowed}")
+
+
+def _number(key, value, allowed, lo=-math.inf, hi=math.inf, lo_open=False, hi_open=False):
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        _fail(key, value, f"a number, {allowed}")
+    ok_lo = value > lo if lo_open else value >= lo
+    ok_hi = value < hi if hi_open else value <= hi
+    if not (ok_lo and ok_hi):
+        _fail(key, value, allowed)
+    return float(value)
+
+
+def _choice(key, value, choices):
+    if value not in choices:
+        _fail(key, value, "one of " + ", ".join(map(str, choices)))
+    return value
+
+
+def _auto_or_number(key, value, allowed, lo, lo_open=True):
+    if value == "auto":
+        return "auto"
+    return _number(key, value, allowed, lo=lo, lo_open=lo_open)
+
+
+def _section(raw, name, allowed_keys):
+    sec = raw.get(name)
+    if sec is None:
+        return {}
+    if not isinstance(sec, dict):
+        _fail(name, sec, "a mapping with keys " + ", ".join(allowed_keys))
+    unknown = sorted(set(sec) - set(allowed_keys))
+    if unknown:
+        _fail(f"{name}.{unknown[0]}", sec[unknown[0]],
+              f"unknown key; '{name}' takes " + ", ".join(allowed_keys))
+    return sec
+
+
+def scene_from_dict(raw: dict) -> Scene:
+    """Validate a scene given as a (nested) mapping and return a :class:`Scene`."""
+    if not isinstance(raw, dict):
+        raise SceneError(f"a scene must be a mapping of keys, got {type(raw).__name__}")
+    top_keys = {k.split(".")[0] for k in KEYS}
+    unknown = sorted(set(raw) - top_keys)
+    if unknown:
+        _fail(unknown[0], raw[unknown[0]], "unknown key; allowed keys are " + ", ".join(sorted(top_keys)))
+    for key, (_u, allowed, default, _d) in KEYS.items():
+        if default is REQUIRED and key not in raw:
+            raise SceneError(f"scene key '{key}' is missing: it is required ({allowed})")
+
+    depth = _number("depth", raw["depth"], KEYS["depth"][1], lo=0, hi=100, lo_open=True)
+    dr = _number("dr", raw["dr"], f"0 < dr <= depth/4 = {depth / 4:g}", lo=0, hi=depth / 4, lo_open=True)
+    wave = _section(raw, "wave", ("amplitude", "velocity", "crest_x"))
+    amp_max = SOLITARY_LIMIT * depth
+    amplitude = _number("wave.amplitude", wave.get("amplitude", 0.0),
+                        f"0 <= amplitude <= {SOLITARY_LIMIT} * depth = {amp_max:g} (solitary-wave limit)",
+                        lo=0, hi=amp_max)
+    velocity = _choice("wave.velocity", wave.get("velocity", "paper"), VELOCITY_PROFILES)
+    crest_x = _auto_or_number("wave.crest_x", wave.get("crest_x", "auto"), "auto or crest_x > 0", 0)
+    structure = raw["structure"]
+    if isinstance(structure, int) and not isinstance(structure, bool) and structure > 0:
+        # YAML 1.1 reads an unquoted 2:1 as the base-60 integer 121; read it back as written
+        structure = f"{structure // 60}:{structure % 60}"
+    _choice("structure", structure, STRUCTURES)
+    structure_height = _auto_or_number("structure_height", raw.get("structure_height", "auto"),
+                                       "auto or structure_height > 0", 0)
+    flume_length = _auto_or_number("flume_length", raw.get("flume_length", "auto"),
+                                   f"auto or flume_length >= 4 dr = {4 * dr:g}", 4 * dr, lo_open=False)
+    t_end = _number("t_end", raw["t_end"], KEYS["t_end"][1], lo=0, hi=1000, lo_open=True)
+    dt = raw["dt"]
+    if dt != "cfl":
+        dt = _number("dt", dt, "0 < dt <= 0.1, or cfl", lo=0, hi=0.1, lo_open=True)
+        if dt > t_end:
+            _fail("dt", dt, f"dt <= t_end = {t_end:g}")
+    cfl = _number("cfl", raw.get("cfl", 0.1), KEYS["cfl"][1], lo=0, hi=1, lo_open=True)
+    dt_max = _number("dt_max", raw.get("dt_max", 0.001), KEYS["dt_max"][1], lo=0, hi=0.1, lo_open=True)
+    snaps = raw.get("snapshots", []) or []
+    if not isinstance(snaps, (list, tuple)):
+        _fail("snapshots", snaps, "a list of times in s")
+    snapshots = tuple(sorted(_number("snapshots", s, f"each snapshot time within 0 <= t <= t_end = {t_end:g}",
+                                     lo=0, hi=t_end) for s in snaps))
+    output_interval = _number("output_interval", raw.get("output_interval", 0.01),
+                              f"0 < output_interval <= t_end = {t_end:g}", lo=0, hi=t_end, lo_open=True)
+    beta = _number("beta", raw.get("beta", 0.97), KEYS["beta"][1], lo=0.8, hi=0.99, lo_open=True, hi_open=True)
+    h_over_dr = _number("h_over_dr", raw.get("h_over_dr", 1.2), KEYS["h_over_dr"][1], lo=1, hi=2)
+    viscosity = _number("viscosity", raw.get("viscosity", 1e-6), KEYS["viscosity"][1], lo=0, hi=0.01)
+    density = _number("density", raw.get("density", 1000.0), KEYS["density"][1], lo=0, hi=1e5, lo_open=True)
+    gravity = _number("gravity", raw.get("gravity", 9.81), KEYS["gravity"][1], lo=0, hi=100, lo_open=True)
+    surface_gradient = _choice("free_surface_gradient", raw.get("free_surface_gradient", "doubled"),
+                               SURFACE_GRADIENTS)
+    relaxation = _number("density_relaxation", raw.get("density_relaxation", 0.0),
+                         KEYS["density_relaxation"][1], lo=0, hi=1)
+    ppe = _section(raw, "ppe", ("solver", "rtol", "max_iter"))
+    solver = _choice("ppe.solver", ppe.get("solver", "bicgstab"), PPE_SOLVERS)
+    rtol = _number("ppe.rtol", ppe.get("rtol", 1e-8), KEYS["ppe.rtol"][1], lo=0, hi=1e-3, lo_open=True)
+    max_iter = ppe.get("max_iter", 2000)
+    if isinstance(max_iter, bool) or not isinstance(max_iter, int) or not 1 <= max_iter <= 100000:
+        _fail("ppe.max_iter", max_iter, "a whole number, 1 <= max_iter <= 100000")
+    name = raw.get("name", "")
+    if not isinstance(name, str):
+        _fail("name", name, "a text label")
+    return Scene(dr=dr, depth=depth, structure=structure, t_end=t_end, dt=dt, amplitude=amplitude,
+                 velocity=velocity, crest_x=crest_x, structure_height=structure_height,
+                 flume_length=flume_length, cfl=cfl, dt_max=dt_max, snapshots=snapshots,
+                 output_interval=output_interval, beta=beta, h_over_dr=h_over_dr,
+                 viscosity=viscosity, density=density, gravity=gravity,
+                 free_surface_gradient=surface_gradient, density_relaxation=relaxation,
+                 ppe_solver=solver,
+                 ppe_rtol=rtol, ppe_max_iter=max_iter, name=name)
+
+
+def load_scene(path) -> Scene:
+    """Read and validate a YAML scene file."""
+    text = Path(path).read_text()
+    try:
+        raw = yaml.safe_load(text)
+    except yaml.YAMLError as err:
+        raise SceneError(f"{path}: not valid YAML: {err}") from None
+    return scene_from_dict(raw if raw is not None else {})
+
+
+def keys_table() -> str:
+    """Markdown table of every scene key with its unit, range and default."""
+    rows = ["| key | unit | allowed | default | meaning |", "| --- | --- | --- | --- | --- |"]
+    for key, (unit, allowed, default, desc) in KEYS.items():
+        dflt = "required" if default is REQUIRED else f"`{default}`"
+        rows.append(f"| `{key}` | {unit} | {allowed} | {dflt} | {desc} |")
+    return "\n".join(rows)

@@ -1,0 +1,259 @@
+"""Scenes: the numerical flume, its walls and dummy particles, and the initial solitary wave.
+
+Geometry (x along the flume, z up, origin at the foot of the left end wall, SI units):
+
+- the physical solid faces are the left end wall x = 0, the bed z = 0 and, at the right end,
+  either a plane structure rising from its toe (x_toe, 0) at the angle of its slope, or (for
+  ``structure: none``) a vertical end wall;
+- every face carries one line of WALL particles half a spacing inside the solid and two lines
+  of DUMMY particles behind it, spacing dr along and across the face; fluid particles sit on a
+  square lattice with centres at (i + 1/2, k + 1/2) dr, so the face lies halfway between the
+  wall line and the first fluid row and the still water fills exactly 0 < z < d;
+- the flume holds only what the scene needs (the rule of ALGORITHM.md): the crest starts where
+  the wave's tail has fallen below 1 % of a at the left wall (``wave.crest_x: auto``), the toe
+  of the structure is one more such tail length beyond the crest, and for ``none`` the end wall
+  is a tail length past where the crest will be at ``t_end``. Still water with ``auto`` length
+  uses a flume of 10 d.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from . import theory
+from .operators import DUMMY, FLUID, WALL
+from .parameters import Scene, SceneError
+
+SLOPE_ANGLE = {"1:1": math.atan(1.0), "2:1": math.atan(2.0), "4:1": math.atan(4.0),
+               "8:1": math.atan(8.0), "vertical": 0.5 * math.pi}
+
+
+@dataclass(frozen=True)
+class Flume:
+    """The solid outline of a scene: faces as half-planes and as a polyline."""
+    dr: float
+    depth: float
+    x_toe: float          # toe of the structure, or the right end wall for `none` [m]
+    theta: float | None   # slope angle of the structure [rad]; None for a flat flume
+    z_top: float          # crest of the structure (or of the end walls) above the bed [m]
+    z_left: float         # top of the left end wall [m]
+    vertices: np.ndarray  # polyline of the faces, fluid on its left, shape (k, 2)
+    crest_x: float        # initial crest position [m] (0 for still water)
+
+    @property
+    def x_end(self) -> float:
+        """Largest x of the solid outline [m]."""
+        return float(self.vertices[:, 0].max())
+
+    def half_planes(self):
+        """(point, inward normal) of each face; the fluid side is n . (p - p0) > 0."""
+        planes = [((0.0, 0.0), (1.0, 0.0)), ((0.0, 0.0), (0.0, 1.0))]
+        if self.theta is None:
+            planes.append(((self.x_toe, 0.0), (-1.0, 0.0)))
+        else:
+            planes.append(((self.x_toe, 0.0), (-math.sin(self.theta), math.cos(self.theta))))
+        return planes
+
+    def signed_distance(self, x, z):
+        """Distance from the nearest face [m], positive on the fluid side (exact inside the
+        flume, whose fluid region is convex)."""
+        x = np.asarray(x, float)
+        z = np.asarray(z, float)
+        dist = np.full(x.shape, np.inf)
+        for (px, pz), (nx, nz) in self.half_planes():
+            dist = np.minimum(dist, nx * (x - px) + nz * (z - pz))
+        return dist
+
+    def polyline_distance(self, x, z):
+        """Unsigned distance from the face polyline [m]."""
+        pts = np.stack([np.asarray(x, float), np.asarray(z, float)], axis=-1)
+        best = np.full(pts.shape[:-1], np.inf)
+        for a, b in zip(self.vertices[:-1], self.vertices[1:]):
+            ab = b - a
+            s = np.clip(((pts - a) @ ab) / (ab @ ab), 0.0, 1.0)
+            best = np.minimum(best, np.linalg.norm(pts - (a + s[..., None] * ab), axis=-1))
+        return best
+
+    def runup_face(self):
+        """(origin, unit tangent up the structure, unit normal into the fluid, length) of the
+        structure face, or None for a flat flume."""
+        if self.theta is None:
+            return None
+        t = np.array([math.cos(self.theta), math.sin(self.theta)])
+        n = np.array([-math.sin(self.theta), math.cos(self.theta)])
+        length = self.z_top / math.sin(self.theta)
+        return np.array([self.x_toe, 0.0]), t, n, length
+
+
+@dataclass
+class Particles:
+    """Particle arrays; order (fluid, then wall, then dummy) never changes during a run."""
+    x: np.ndarray
+    z: np.ndarray
+    u: np.ndarray
+    w: np.ndarray
+    p: np.ndarray
+    kind: np.ndarray    # FLUID, WALL or DUMMY (int8)
+    parent: np.ndarray  # wall particle whose pressure a dummy carries; itself for others
+    mass: float         # per particle, per unit width [kg/m]
+    rho: np.ndarray | None = None           # last intermediate density rho* [kg/m^3]
+    free_surface: np.ndarray | None = None  # last free-surface flags (Eq. 19)
+
+    @property
+    def n(self) -> int:
+        return self.x.shape[0]
+
+    @property
+    def n_fluid(self) -> int:
+        return int(np.count_nonzero(self.kind == FLUID))
+
+
+def _round_up(value, dr):
+    return math.ceil(value / dr - 1e-9) * dr
+
+
+def build_flume(scene: Scene) -> Flume:
+    """Lay out the flume of a scene by the rule in the module docstring."""
+    d, a, dr = scene.depth, scene.amplitude, scene.dr
+    tail = theory.tail_length(a, d) if a > 0 else 0.0
+    if scene.crest_x == "auto":
+        crest_x = _round_up(tail, dr) if a > 0 else 0.0
+    else:
+        crest_x = float(scene.crest_x)
+    if scene.flume_length != "auto":
+        length = _round_up(float(scene.flume_length), dr)
+    elif a == 0:
+        length = _round_up(10.0 * d, dr)
+    elif scene.structure == "none":
+        length = _round_up(crest_x + theory.celerity(a, d, scene.gravity) * scene.t_end + tail, dr)
+    else:
+        length = _round_up(crest_x + tail, dr)
+    if a > 0 and not 0 < crest_x < length:
+        raise SceneError(f"scene key 'wave.crest_x' = {crest_x!r} is not allowed: "
+                          f"0 < crest_x < flume length = {length:g}")
+    if scene.structure_height == "auto":
+        height = max(4.0 * a + 3.0 * dr, 0.5 * d)
+    else:
+        height = float(scene.structure_height)
+    z_top = d + height
+    z_left = d + max(2.0 * a, 0.25 * d) + 3.0 * dr
+    if scene.structure == "none":
+        theta = None
+        vertices = [(0.0, z_left), (0.0, 0.0), (length, 0.0), (length, z_left)]
+        z_top = z_left
+    else:
+        theta = SLOPE_ANGLE[scene.structure]
+        run = 0.0 if scene.structure == "vertical" else z_top / math.tan(theta)
+        vertices = [(0.0, z_left), (0.0, 0.0), (length, 0.0), (length + run, z_top)]
+    return Flume(dr=dr, depth=d, x_toe=length, theta=theta, z_top=z_top, z_left=z_left,
+                 vertices=np.array(vertices, float), crest_x=crest_x)
+
+
+def solid_particles(flume: Flume):
+    """WALL and DUMMY particles along the faces: positions (x, z) and layer (0 wall, 1-2 dummy).
+
+    Each face contributes three lines parallel to it at (1/2, 3/2, 5/2) dr inside the solid,
+    with points at (j + 1/2) dr from the face's foot, extended three spacings past each joint
+    with another face so that the corners are filled. A point's layer is its distance from the
+    faces in spacings, rounded (0: wall, 1 and 2: dummy); points 3 dr or more inside, and
+    points within 0.6 dr of one already kept (walls are kept first), are dropped.
+    """
+    dr = flume.dr
+    verts = flume.vertices
+    xs, zs = [], []
+    for k, (a, b) in enumerate(zip(verts[:-1], verts[1:])):
+        if k == 0:
+            a, b = b, a  # measure the left wall from its foot, like every other face
+        seg = b - a
+        length = float(np.hypot(*seg))
+        t = seg / length
+        ns = np.array([t[1], -t[0]]) * (-1.0 if k == 0 else 1.0)  # into the solid
+        # points at (j + 1/2) dr from the foot of each face, so that the lines of a flat bed
+        # and vertical walls fall on the fluid lattice, extended 3 dr past every joint
+        joint_end = k == 1  # the bed meets a wall at both ends; the other faces end free
+        j_hi = int(math.floor(length / dr)) + (3 if joint_end else 0)
+        s = (np.arange(-3, j_hi + 1) + 0.5) * dr
+        if not joint_end:
+            s = s[s <= length]
+        for line in range(3):
+            off = (line + 0.5) * dr
+            xs.append(a[0] + t[0] * s + ns[0] * off)
+            zs.append(a[1] + t[1] * s + ns[1] * off)
+    x = np.concatenate(xs)
+    z = np.concatenate(zs)
+    dist = flume.polyline_distance(x, z)
+    layer = np.rint(dist / dr - 0.5).astype(np.int64)
+    ok = (dist < 3.0 * dr) & (flume.signed_distance(x, z) < 0)
+    # walls before dummies, so that a wall point wins over an overlapping dummy point
+    cand = np.flatnonzero(ok)
+    cand = cand[np.argsort(layer[cand], kind="stable")]
+    kept = []
+    tree_pts = []
+    for i in cand:
+        p = (x[i], z[i])
+        if tree_pts:
+            dd = np.hypot(np.asarray(tree_pts)[:, 0] - p[0], np.asarray(tree_pts)[:, 1] - p[1]).min()
+            if dd < 0.6 * dr:
+                continue
+        kept.append(i)
+        tree_pts.append(p)
+    kept = np.array(kept, dtype=np.int64)
+    return x[kept], z[kept], layer[kept]
+
+
+def fluid_lattice(scene: Scene, flume: Flume):
+    """Fluid particle centres on the square lattice below the initial surface (Section 5.1:
+    particles above the solitary-wave profile of Eq. 21 are removed)."""
+    dr, d, a = scene.dr, scene.depth, scene.amplitude
+    nx = int(math.ceil(flume.x_end / dr))
+    nz = int(math.ceil((d + a) / dr)) + 1
+    gx, gz = np.meshgrid((np.arange(nx) + 0.5) * dr, (np.arange(nz) + 0.5) * dr, indexing="xy")
+    gx = gx.ravel()
+    gz = gz.ravel()
+    eta = initial_surface(scene, flume, gx)
+    keep = (gz < d + eta) & (flume.signed_distance(gx, gz) >= 0.4 * dr)
+    return gx[keep], gz[keep]
+
+
+def initial_surface(scene: Scene, flume: Flume, x):
+    """Initial surface elevation eta(x) above still water [m] (Eq. 21 at t = 0)."""
+    if scene.amplitude == 0:
+        return np.zeros_like(np.asarray(x, float))
+    return theory.surface(x, 0.0, scene.amplitude, scene.depth, x0=flume.crest_x, g=scene.gravity)
+
+
+def build_particles(scene: Scene, flume: Flume | None = None) -> tuple[Particles, Flume]:
+    """All particles of a scene at t = 0: lattice fluid with the initial velocity of Eq. 22 (or
+    the steady profile), walls and dummies, and a hydrostatic pressure under the local surface."""
+    flume = flume or build_flume(scene)
+    fx, fz = fluid_lattice(scene, flume)
+    sx, sz, layer = solid_particles(flume)
+    n_f = fx.size
+    order = np.argsort(layer, kind="stable")
+    sx, sz, layer = sx[order], sz[order], layer[order]
+    x = np.concatenate([fx, sx])
+    z = np.concatenate([fz, sz])
+    kind = np.concatenate([np.full(n_f, FLUID), np.where(layer == 0, WALL, DUMMY)]).astype(np.int8)
+    idx = np.arange(x.size)
+    wall_idx = idx[kind == WALL]
+    parent = idx.copy()
+    dummy = kind == DUMMY
+    _, nearest = cKDTree(np.c_[x[wall_idx], z[wall_idx]]).query(np.c_[x[dummy], z[dummy]])
+    parent[dummy] = wall_idx[nearest]
+
+    eta = initial_surface(scene, flume, x)
+    u = np.zeros_like(x)
+    if scene.amplitude > 0:
+        if scene.velocity == "paper":
+            u_f = theory.velocity_long_wave(eta[:n_f], scene.depth, scene.gravity)
+        else:
+            u_f = theory.velocity_steady(eta[:n_f], scene.amplitude, scene.depth, scene.gravity)
+        u[:n_f] = u_f
+    w = np.zeros_like(x)
+    p = np.maximum(scene.density * scene.gravity * (scene.depth + eta - z), 0.0)
+    p[dummy] = p[parent[dummy]]
+    mass = scene.density * scene.dr ** 2
+    return Particles(x=x, z=z, u=u, w=w, p=p, kind=kind, parent=parent, mass=mass), flume

@@ -1,0 +1,124 @@
+"""One projection time step n -> n+1, stage by stage as in Section 2.2 of the paper
+(Shao & Lo 2003 with the paper's per-step density allocation).
+
+Densities: every kind's kernel sum enters the PPE source (Eqs. 4, 8, 11), but in the pair
+terms of Eqs. 16-18 walls and dummies carry the reference density rho_ref. A wall particle
+near the waterline has few fluid neighbours, and its low kernel sum would inflate its
+P / rho^2 in Eq. 16 and push the contact-line particles off the wall.
+
+Two options that are not the paper's (both off by default, see the README for what they do
+to still water and to the solitary wave):
+
+- ``free_surface_gradient = "corrected"``: surface particles take a kernel-corrected gradient
+  (exact for a linear pressure field) instead of twice Eq. 16;
+- ``density_relaxation = alpha > 0``: the PPE source of fluid rows gains
+  alpha (rho_ref - rho0_i) / (rho_ref dt^2), which pulls accumulated density error back
+  towards rho_ref (alpha = 1 is the density-invariant source of Shao & Lo 2003).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import ppe
+from .kernels import SUPPORT, kernel_w
+from .neighbours import neighbour_list
+from .operators import (DUMMY, FLUID, corrected_pressure_gradient, density_summation,
+                        laplacian_coefficients, pressure_gradient, viscous_acceleration)
+from .scenes import Particles
+
+
+@dataclass(frozen=True)
+class Constants:
+    """Physical and numerical constants of a run (SI units)."""
+    h: float          # smoothing length [m]
+    eta: float        # regulariser of Eqs. 17-18, 0.1 h [m]
+    mass: float       # particle mass per unit width [kg/m]
+    mu: float         # dynamic viscosity [Pa s]
+    gravity: float    # [m/s^2], acting in -z
+    beta: float       # free-surface parameter of Eq. 19
+    rho_ref: float    # kernel-sum density of a full-support lattice particle [kg/m^3]
+    ppe_solver: str
+    ppe_rtol: float
+    ppe_max_iter: int
+    corrected_surface_gradient: bool = False
+    density_relaxation: float = 0.0
+
+
+def reference_density(mass, dr, h):
+    """Kernel sum m sum_j W over a full square lattice of spacing dr [kg/m^3]: the density a
+    particle with complete support has at t = 0 (the rho_ref of Eq. 19, see ALGORITHM.md)."""
+    reach = int(np.ceil(SUPPORT * h / dr)) + 1
+    i, k = np.meshgrid(np.arange(-reach, reach + 1), np.arange(-reach, reach + 1))
+    r = np.hypot(i, k).ravel() * dr
+    return mass * sum(kernel_w(float(rr), h) for rr in r)
+
+
+@dataclass
+class StepReport:
+    ppe_iterations: int
+    ppe_residual: float
+    ppe_converged: bool
+    n_free_surface: int
+
+
+def advance(state: Particles, c: Constants, dt: float) -> StepReport:
+    """Advance ``state`` in place by one step of ``dt`` [s]."""
+    x, z, u, w = state.x, state.z, state.u, state.w
+    kind, parent = state.kind, state.parent
+    fluid = kind == FLUID
+    radius = SUPPORT * c.h
+
+    # 0. Neighbours at r^n.
+    start, index = neighbour_list(x, z, radius)
+
+    # 1. Density allocation, Eq. 4: rho^0 from the positions at the start of the step.
+    rho0 = density_summation(x, z, start, index, c.mass, c.h)
+    rho0_pair = np.where(fluid, rho0, c.rho_ref)
+
+    # 2. Prediction, Eqs. 5-7: gravity and viscosity, no pressure; only fluid moves.
+    ax, az = viscous_acceleration(x, z, u, w, rho0_pair, kind, start, index, c.mass, c.mu,
+                                  c.h, c.eta)
+    u_star = np.where(fluid, u + ax * dt, 0.0)
+    w_star = np.where(fluid, w + (az - c.gravity) * dt, 0.0)
+    x_star = x + u_star * dt
+    z_star = z + w_star * dt
+
+    # 3. Intermediate density, Eq. 8, at r* (neighbours found again there).
+    start_s, index_s = neighbour_list(x_star, z_star, radius)
+    rho_star = density_summation(x_star, z_star, start_s, index_s, c.mass, c.h)
+    rho_star_pair = np.where(fluid, rho_star, c.rho_ref)
+
+    # 4. Free surface, Eq. 19: fluid and wall particles whose intermediate density is below
+    #    beta rho_ref. A wall particle at or above the waterline is thereby held at P = 0 like
+    #    the fluid beside it; a submerged one has full support through its dummies.
+    free_surface = (kind != DUMMY) & (rho_star < c.beta * c.rho_ref)
+
+    # 5. Pressure Poisson equation, Eq. 11 with the Laplacian of Eq. 17, at r*.
+    coeff = laplacian_coefficients(x_star, z_star, rho_star_pair, start_s, index_s, c.mass,
+                                   c.h, c.eta)
+    sol = ppe.solve(kind, parent, free_surface, start_s, index_s, coeff, rho0, rho_star, dt,
+                    state.p, method=c.ppe_solver, rtol=c.ppe_rtol, max_iter=c.ppe_max_iter,
+                    relaxation=c.density_relaxation, rho_ref=c.rho_ref)
+
+    # 6. Correction, Eqs. 10 and 16 (doubled on the free surface): u^{n+1} = u* + du**.
+    gx, gz = pressure_gradient(x_star, z_star, sol.pressure, rho_star_pair, kind, parent,
+                               free_surface, start_s, index_s, c.mass, c.h)
+    if c.corrected_surface_gradient:
+        gx, gz = corrected_pressure_gradient(x_star, z_star, sol.pressure, rho_star_pair, kind,
+                                             parent, free_surface, start_s, index_s, c.mass,
+                                             c.h, c.rho_ref, gx, gz)
+    u_new = np.where(fluid, u_star - gx * dt, 0.0)
+    w_new = np.where(fluid, w_star - gz * dt, 0.0)
+
+    # 7. Positions, Eq. 13: trapezoidal in the old and new velocities.
+    state.x = np.where(fluid, x + 0.5 * (u_new + u) * dt, x)
+    state.z = np.where(fluid, z + 0.5 * (w_new + w) * dt, z)
+    state.u = u_new
+    state.w = w_new
+    state.p = sol.pressure
+    state.rho = rho_star
+    state.free_surface = free_surface
+    return StepReport(sol.iterations, sol.residual, sol.converged,
+                      int((free_surface & fluid).sum()))
