@@ -6,7 +6,8 @@ Layout (the names are the contract):
   structure, ``runup`` (see :mod:`isph.diagnostics` for what each measures);
 - ``snapshot_time`` x ``particle``: ``x``, ``z``, ``u``, ``w``, ``p``, ``rho``, and
   ``kind(particle)`` (0 fluid, 1 wall, 2 dummy);
-- ``step``: ``step_time``, ``dt``, ``ppe_iterations``, ``ppe_residual``, ``n_free_surface``;
+- ``step``: ``step_time``, ``dt``, ``ppe_iterations``, ``ppe_residual``, ``n_free_surface``,
+  ``n_kept_inside``;
 - global attributes: every scene parameter (``scene_*``), the scene as YAML, ``max_runup``,
   ``status``, ``status_reason``, counts, ``wall_time_s`` and provenance.
 """
@@ -14,6 +15,7 @@ from __future__ import annotations
 
 import os
 import tempfile
+from datetime import datetime, timezone
 from pathlib import Path
 
 import numpy as np
@@ -23,6 +25,12 @@ import yaml
 from . import __version__
 from .operators import DUMMY, FLUID, WALL
 from .provenance import attributes as provenance
+
+# CF wants time coordinates as "<unit> since <epoch>"; a simulation has no date, so the epoch
+# stands for the start of the run. Open files with decode_times=False (read_netcdf does) to get
+# plain seconds.
+RUN_TIME_UNITS = "seconds since 2000-01-01 00:00:00"
+RUN_TIME_COMMENT = "seconds since the start of the run; the epoch in units is a placeholder"
 
 CF_GLOBAL = {
     "Conventions": "CF-1.11",
@@ -63,8 +71,8 @@ def _scene_attributes(scene) -> dict:
 def build_dataset(scene, flume, state, rec) -> xr.Dataset:
     """Gather a finished (or stopped) run into a Dataset."""
     n_time = len(rec.time)
-    time = _var(("time",), np.asarray(rec.time, float), "s", "time since the start of the run",
-                "time", axis="T")
+    time = _var(("time",), np.asarray(rec.time, float), RUN_TIME_UNITS,
+                "time since the start of the run", "time", axis="T", comment=RUN_TIME_COMMENT)
     data = {
         "crest_elevation": _var(("time",), rec.crest_elevation, "m",
                                 "highest free-surface elevation above still water over the flat "
@@ -100,10 +108,13 @@ def build_dataset(scene, flume, state, rec) -> xr.Dataset:
                                 "final relative residual of the pressure Poisson solve")
     data["n_free_surface"] = _var(("step",), np.asarray(rec.n_free_surface, np.int32), "1",
                                   "number of free-surface particles (Eq. 19)")
+    data["n_kept_inside"] = _var(("step",), np.asarray(rec.n_kept_inside, np.int32), "1",
+                                 "fluid particles put back onto a solid face they had crossed")
     coords = {
         "time": time,
-        "snapshot_time": _var(("snapshot_time",), np.asarray(rec.snapshot_time, float), "s",
-                              "time of the particle snapshot", axis="T"),
+        "snapshot_time": _var(("snapshot_time",), np.asarray(rec.snapshot_time, float),
+                              RUN_TIME_UNITS, "time of the particle snapshot since the start of "
+                              "the run", "time", axis="T", comment=RUN_TIME_COMMENT),
         "particle": _var(("particle",), np.arange(n, dtype=np.int32), "1", "particle number"),
         "step": _var(("step",), np.arange(1, len(rec.dt) + 1, dtype=np.int32), "1", "step number"),
     }
@@ -123,6 +134,8 @@ def build_dataset(scene, flume, state, rec) -> xr.Dataset:
         "structure_top_z": float(flume.z_top),
     })
     attrs.update(provenance())
+    attrs["history"] = (f"{datetime.now(timezone.utc).isoformat(timespec='seconds')} "
+                        f"isph {__version__} run ({rec.status})")
     if flume.theta is None:
         attrs["comment"] = "flat flume: no structure, so no run-up; max_runup is NaN"
     return xr.Dataset(data, coords=coords, attrs=attrs)
@@ -147,6 +160,6 @@ def write_netcdf(ds: xr.Dataset, path) -> Path:
 
 
 def read_netcdf(path) -> xr.Dataset:
-    """Open a run's file (loaded into memory, file closed)."""
-    with xr.open_dataset(path) as ds:
+    """Open a run's file (loaded into memory, file closed), times as seconds since the start."""
+    with xr.open_dataset(path, decode_times=False) as ds:
         return ds.load()

@@ -186,3 +186,17 @@ def corrected_pressure_gradient(x, z, p, rho, kind, parent, free_surface, start,
         gxo[i] = (b22 * sx - b12 * sz) / det / rho_ref
         gzo[i] = (-b21 * sx + b11 * sz) / det / rho_ref
     return gxo, gzo
+
+
+@parallel
+def wet_walls(kind, start, index):
+    """True for particles with at least one FLUID neighbour (used for WALL particles: a wet wall
+    particle is an unknown of the PPE, a dry one is held at P = 0)."""
+    n = kind.shape[0]
+    out = np.zeros(n, dtype=np.bool_)
+    for i in prange(n):
+        for k in range(start[i], start[i + 1]):
+            if kind[index[k]] == FLUID:
+                out[i] = True
+                break
+    return out

@@ -1,8 +1,8 @@
 """Assembly and solution of the pressure Poisson equation (Eq. 11 with the Laplacian of Eq. 17).
 
-Unknowns are the FLUID and WALL particles that are not on the free surface (Eq. 19 applied to
-both kinds, see :mod:`isph.step`). Free-surface particles hold P = 0 (Dirichlet), and so do
-wall particles at or above the waterline and their dummies: atmospheric pressure on a dry
+Unknowns are the FLUID particles off the free surface (Eq. 19) and the wet WALL particles
+(those with a fluid neighbour, see :mod:`isph.step`). Free-surface particles hold P = 0
+(Dirichlet), and so do dry wall particles and their dummies: atmospheric pressure on a dry
 face, without which the dry part of a structure would be a floating block of the matrix with
 no equation fixing its level. A
 DUMMY particle's column is mapped onto its wall particle, P_dummy = P_wall (Section 3.2), which

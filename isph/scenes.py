@@ -67,6 +67,25 @@ class Flume:
             dist = np.minimum(dist, nx * (x - px) + nz * (z - pz))
         return dist
 
+    def keep_inside(self, x, z, u, w, movable):
+        """Put ``movable`` particles that crossed a face back onto it and remove their velocity
+        into the face, in place; returns how many were moved. A guard against lone particles
+        of a thin film slipping through the wall line, not part of the paper's scheme."""
+        count = np.zeros(x.shape, dtype=bool)
+        for (px, pz), (nx, nz) in self.half_planes():
+            d = nx * (x - px) + nz * (z - pz)
+            out = movable & (d < 0.0)
+            if not out.any():
+                continue
+            count |= out
+            x[out] -= d[out] * nx
+            z[out] -= d[out] * nz
+            vn = u[out] * nx + w[out] * nz
+            into = np.minimum(vn, 0.0)
+            u[out] -= into * nx
+            w[out] -= into * nz
+        return int(count.sum())
+
     def polyline_distance(self, x, z):
         """Unsigned distance from the face polyline [m]."""
         pts = np.stack([np.asarray(x, float), np.asarray(z, float)], axis=-1)

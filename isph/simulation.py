@@ -34,6 +34,7 @@ class Record:
     ppe_iterations: list = field(default_factory=list)
     ppe_residual: list = field(default_factory=list)
     n_free_surface: list = field(default_factory=list)
+    n_kept_inside: list = field(default_factory=list)
     snapshot_time: list = field(default_factory=list)
     snapshots: dict = field(default_factory=lambda: {k: [] for k in ("x", "z", "u", "w", "p", "rho")})
     status: str = "running"
@@ -109,7 +110,7 @@ def simulate(scene: Scene, progress: Progress | None = None):
 
     Returns (Record, Particles, Flume). A failed check sets ``status = "diverged"`` and a
     ``status_reason`` naming the step, time, check and why; what was measured up to then is
-    kept.
+    kept, and the state that failed is added as a last snapshot.
     """
     wall0 = time.perf_counter()
     state, flume = build_particles(scene)
@@ -132,7 +133,7 @@ def simulate(scene: Scene, progress: Progress | None = None):
     rec.status = "completed"
     while t < scene.t_end - 1e-9:
         dt = min(time_step(scene, state), scene.t_end - t)
-        report = advance(state, c, dt)
+        report = advance(state, c, dt, flume)
         t += dt
         n += 1
         rec.step_time.append(t)
@@ -140,6 +141,7 @@ def simulate(scene: Scene, progress: Progress | None = None):
         rec.ppe_iterations.append(report.ppe_iterations)
         rec.ppe_residual.append(report.ppe_residual)
         rec.n_free_surface.append(report.n_free_surface)
+        rec.n_kept_inside.append(report.n_kept_inside)
         failed = None
         if not report.ppe_converged:
             failed = ("PPE not converging",
@@ -151,6 +153,7 @@ def simulate(scene: Scene, progress: Progress | None = None):
         if failed is not None:
             rec.status = "diverged"
             rec.status_reason = f"step {n}, t = {t:.6g} s, check '{failed[0]}': {failed[1]}"
+            _snapshot(rec, t, state)  # the state that failed the check, for diagnosis
             break
         while next_out < len(out_times) and t >= out_times[next_out] - 0.5 * dt:
             _measure(rec, t, state, flume, scene, gauges, face)

@@ -24,9 +24,10 @@ import numpy as np
 from . import ppe
 from .kernels import SUPPORT, kernel_w
 from .neighbours import neighbour_list
-from .operators import (DUMMY, FLUID, corrected_pressure_gradient, density_summation,
-                        laplacian_coefficients, pressure_gradient, viscous_acceleration)
-from .scenes import Particles
+from .operators import (FLUID, WALL, corrected_pressure_gradient, density_summation,
+                        laplacian_coefficients, pressure_gradient, viscous_acceleration,
+                        wet_walls)
+from .scenes import Flume, Particles
 
 
 @dataclass(frozen=True)
@@ -61,10 +62,11 @@ class StepReport:
     ppe_residual: float
     ppe_converged: bool
     n_free_surface: int
+    n_kept_inside: int
 
 
-def advance(state: Particles, c: Constants, dt: float) -> StepReport:
-    """Advance ``state`` in place by one step of ``dt`` [s]."""
+def advance(state: Particles, c: Constants, dt: float, flume: Flume) -> StepReport:
+    """Advance ``state`` in place by one step of ``dt`` [s] in ``flume``."""
     x, z, u, w = state.x, state.z, state.u, state.w
     kind, parent = state.kind, state.parent
     fluid = kind == FLUID
@@ -90,10 +92,12 @@ def advance(state: Particles, c: Constants, dt: float) -> StepReport:
     rho_star = density_summation(x_star, z_star, start_s, index_s, c.mass, c.h)
     rho_star_pair = np.where(fluid, rho_star, c.rho_ref)
 
-    # 4. Free surface, Eq. 19: fluid and wall particles whose intermediate density is below
-    #    beta rho_ref. A wall particle at or above the waterline is thereby held at P = 0 like
-    #    the fluid beside it; a submerged one has full support through its dummies.
-    free_surface = (kind != DUMMY) & (rho_star < c.beta * c.rho_ref)
+    # 4. Free surface, Eq. 19: fluid whose intermediate density is below beta rho_ref. A wall
+    #    particle is held at P = 0 too when it has no fluid neighbour (a dry face); a wet one
+    #    stays in the PPE even under a thin film, whose push into the wall only its pressure
+    #    can stop.
+    free_surface = np.where(fluid, rho_star < c.beta * c.rho_ref,
+                            (kind == WALL) & ~wet_walls(kind, start_s, index_s))
 
     # 5. Pressure Poisson equation, Eq. 11 with the Laplacian of Eq. 17, at r*.
     coeff = laplacian_coefficients(x_star, z_star, rho_star_pair, start_s, index_s, c.mass,
@@ -113,12 +117,18 @@ def advance(state: Particles, c: Constants, dt: float) -> StepReport:
     w_new = np.where(fluid, w_star - gz * dt, 0.0)
 
     # 7. Positions, Eq. 13: trapezoidal in the old and new velocities.
-    state.x = np.where(fluid, x + 0.5 * (u_new + u) * dt, x)
-    state.z = np.where(fluid, z + 0.5 * (w_new + w) * dt, z)
+    x_new = np.where(fluid, x + 0.5 * (u_new + u) * dt, x)
+    z_new = np.where(fluid, z + 0.5 * (w_new + w) * dt, z)
+
+    # 7b. No penetration (a guard, not the paper's): a fluid particle that crossed a solid
+    #     face is put back on it with its velocity into the face removed.
+    kept = flume.keep_inside(x_new, z_new, u_new, w_new, fluid)
+    state.x = x_new
+    state.z = z_new
     state.u = u_new
     state.w = w_new
     state.p = sol.pressure
     state.rho = rho_star
     state.free_surface = free_surface
     return StepReport(sol.iterations, sol.residual, sol.converged,
-                      int((free_surface & fluid).sum()))
+                      int((free_surface & fluid).sum()), kept)

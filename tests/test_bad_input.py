@@ -1,0 +1,88 @@
+"""Bad scenes are refused before any computation; a blow-up ends in a readable file
+(issue 2, test 7)."""
+import subprocess
+import sys
+
+import pytest
+import xarray as xr
+import yaml
+
+from isph import SceneError, scene_from_dict
+from isph.cli import main
+
+GOOD = {"dr": 0.02, "depth": 0.2, "wave": {"amplitude": 0.06}, "structure": "vertical",
+        "t_end": 1.0, "dt": 0.001, "snapshots": [0.0, 1.0]}
+
+
+def with_(**changes):
+    raw = {k: (dict(v) if isinstance(v, dict) else v) for k, v in GOOD.items()}
+    for key, value in changes.items():
+        if "__" in key:
+            sec, sub = key.split("__")
+            raw[sec][sub] = value
+        elif value is None:
+            raw.pop(key)
+        else:
+            raw[key] = value
+    return raw
+
+
+@pytest.mark.parametrize("raw, words", [
+    (with_(dr=0.0), ["'dr'", "0.0", "0 < dr"]),
+    (with_(dr=-0.01), ["'dr'", "-0.01"]),
+    (with_(dr=0.1), ["'dr'", "depth/4 = 0.05"]),
+    (with_(depth=0.0), ["'depth'", "0 < depth"]),
+    (with_(wave__amplitude=-0.01), ["'wave.amplitude'", "-0.01", "0 <= amplitude"]),
+    (with_(wave__amplitude=0.17), ["'wave.amplitude'", "0.17", "0.78", "0.156", "solitary-wave limit"]),
+    (with_(structure="3:1"), ["'structure'", "'3:1'", "1:1, 2:1, 4:1, 8:1, vertical, none"]),
+    (with_(t_end=0.0), ["'t_end'", "0 < t_end"]),
+    (with_(t_end=-1.0), ["'t_end'", "-1.0"]),
+    (with_(snapshots=[0.0, 1.5]), ["'snapshots'", "1.5", "t_end = 1"]),
+    (with_(snapshots=[-0.1]), ["'snapshots'", "-0.1"]),
+    (with_(dt=0.0), ["'dt'", "0 < dt"]),
+    (with_(dt="auto"), ["'dt'", "'auto'", "cfl"]),
+    (with_(flume=3.0), ["'flume'", "unknown key"]),
+    (with_(wave={"amplitude": 0.06, "height": 0.1}), ["'wave.height'", "unknown key"]),
+    (with_(dr=None), ["'dr'", "missing"]),
+    (with_(structure=None), ["'structure'", "missing"]),
+    (with_(beta=0.5), ["'beta'", "0.8 < beta < 0.99"]),
+    (with_(ppe={"solver": "cg"}), ["'ppe.solver'", "bicgstab"]),
+])
+def test_bad_scene_is_refused_with_key_value_and_range(raw, words):
+    with pytest.raises(SceneError) as err:
+        scene_from_dict(raw)
+    for w in words:
+        assert w in str(err.value), (w, str(err.value))
+
+
+def test_unquoted_slope_in_yaml_is_read_as_written(tmp_path):
+    # YAML 1.1 reads 2:1 as the base-60 integer 121
+    raw = yaml.safe_load("structure: 2:1")
+    assert raw["structure"] == 121
+    assert scene_from_dict(with_(structure=raw["structure"])).structure == "2:1"
+
+
+def test_cli_refuses_bad_scene_before_computing(tmp_path, capsys):
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(with_(wave__amplitude=0.5)))
+    out = tmp_path / "out.nc"
+    assert main(["run", str(path), "-o", str(out), "--quiet"]) == 2
+    assert "wave.amplitude" in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_far_too_large_dt_diverges_with_a_readable_file(tmp_path):
+    path = tmp_path / "blowup.yaml"
+    path.write_text(yaml.safe_dump(with_(dt=0.05, t_end=2.0, snapshots=[])))
+    out = tmp_path / "blowup.nc"
+    proc = subprocess.run([sys.executable, "-m", "isph", "run", str(path), "-o", str(out), "--quiet"],
+                          capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 1, proc.stderr
+    assert "diverged" in proc.stderr
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["status"] == "diverged"
+        reason = ds.attrs["status_reason"]
+        assert "step" in reason and "t =" in reason and "check" in reason
+        assert ds.sizes["step"] >= 1 and ds.sizes["time"] >= 1
+        assert ds.sizes["snapshot_time"] == 1  # the state that failed the check
+    assert not list(tmp_path.glob("*.part"))

@@ -1,0 +1,77 @@
+"""SPH operators on an interior lattice against analytic values."""
+import numpy as np
+import pytest
+
+from isph.neighbours import neighbour_list
+from isph.operators import (FLUID, apply_laplacian, corrected_pressure_gradient,
+                            density_summation, laplacian_coefficients, pressure_gradient)
+
+DR = 0.02
+H = 1.2 * DR
+RHO0 = 1000.0
+MASS = RHO0 * DR * DR
+
+
+def lattice(n=21, jitter=0.0, rng=None):
+    g = (np.arange(n) - n // 2) * DR
+    x, z = np.meshgrid(g, g)
+    x, z = x.ravel(), z.ravel()
+    if jitter:
+        x = x + rng.uniform(-jitter, jitter, x.size) * DR
+        z = z + rng.uniform(-jitter, jitter, z.size) * DR
+    centre = int(np.argmin(x ** 2 + z ** 2))
+    interior = np.flatnonzero((np.abs(x) < 5 * DR) & (np.abs(z) < 5 * DR))
+    return x, z, centre, interior
+
+
+def test_eq17_laplacian_of_quadratic_field():
+    # lap(P)/rho for P = x^2 + z^2 is 4/rho. On a regular lattice the Eq. 17 pair sum is a
+    # second-order consistent quadrature of that integral, its error set by the lattice sum of
+    # the kernel (0.02 % from one at h = 1.2 dr) and by eta^2 = 0.01 h^2 in the denominator
+    # (a bias of about eta^2/|r_ij|^2 = 1 % at the nearest neighbours): 2 % covers both.
+    x, z, _, interior = lattice()
+    start, index = neighbour_list(x, z, 2 * H)
+    rho = density_summation(x, z, start, index, MASS, H)
+    coeff = laplacian_coefficients(x, z, rho, start, index, MASS, H, 0.1 * H)
+    lap = apply_laplacian(x ** 2 + z ** 2, start, index, coeff)
+    expected = 4.0 / rho[interior]
+    assert lap[interior] == pytest.approx(expected, rel=0.02)
+    # and a constant field has none
+    assert np.abs(apply_laplacian(np.full(x.size, 7.0), start, index, coeff)).max() < 1e-12
+
+
+def test_eq16_gradient_of_linear_field():
+    # (1/rho) grad P for P = p0 + 50 x - 30 z is (50, -30)/rho. On a regular lattice the
+    # constant part cancels (sum_j grad W = 0 by symmetry) and the linear part is scaled by
+    # the first moment sum_j V (x_j - x_i) dW/dx_i, which is 0.991 at h = 1.2 dr (the discrete
+    # sum of a smooth integral equal to 1): 1.5 % bounds it.
+    x, z, _, interior = lattice()
+    start, index = neighbour_list(x, z, 2 * H)
+    rho = density_summation(x, z, start, index, MASS, H)
+    p = 2000.0 + 50.0 * x - 30.0 * z
+    kind = np.full(x.size, FLUID, np.int8)
+    parent = np.arange(x.size)
+    fs = np.zeros(x.size, bool)
+    gx, gz = pressure_gradient(x, z, p, rho, kind, parent, fs, start, index, MASS, H)
+    assert gx[interior] == pytest.approx(50.0 / rho[interior], rel=0.015)
+    assert gz[interior] == pytest.approx(-30.0 / rho[interior], rel=0.015)
+
+
+def test_corrected_gradient_is_exact_for_linear_field_on_disordered_particles(rng):
+    # The kernel-corrected gradient (the `corrected` surface option) reproduces a linear field
+    # to round-off on any arrangement, also with neighbours on one side only.
+    x, z, _, _ = lattice(jitter=0.3, rng=rng)
+    keep = z < 0.03  # a free surface at the top: particles near z = 0.03 have half support
+    x, z = x[keep], z[keep]
+    start, index = neighbour_list(x, z, 2 * H)
+    rho = density_summation(x, z, start, index, MASS, H)
+    p = 2000.0 + 50.0 * x - 30.0 * z
+    kind = np.full(x.size, FLUID, np.int8)
+    fs = z > 0.0
+    zero = np.zeros(x.size)
+    gx, gz = corrected_pressure_gradient(x, z, p, rho, kind, np.arange(x.size), fs, start, index,
+                                         MASS, H, RHO0, zero, zero)
+    inside = fs & (np.abs(x) < 0.1)
+    assert inside.sum() > 5
+    assert gx[inside] == pytest.approx(50.0 / RHO0, rel=1e-9)
+    assert gz[inside] == pytest.approx(-30.0 / RHO0, rel=1e-9)
