@@ -276,3 +276,16 @@ def build_particles(scene: Scene, flume: Flume | None = None) -> tuple[Particles
     p[dummy] = p[parent[dummy]]
     mass = scene.density * scene.dr ** 2
     return Particles(x=x, z=z, u=u, w=w, p=p, kind=kind, parent=parent, mass=mass), flume
+
+
+def runup_end_time(a, d, structure, g=9.81):
+    """Simulated time [s] a run-up case needs with the default flume: the crest travels one tail
+    length to the toe, then across the structure's width below d + 2a, plus three times
+    sqrt(d/g) for the tongue to reach its top and fall back:
+
+        t_end = (L_tail + (d + 2a) / tan(theta)) / c + 3 sqrt(d / g),   c = sqrt(g (d + a)).
+    """
+    theta = SLOPE_ANGLE[structure]
+    run = 0.0 if structure == "vertical" else (d + 2 * a) / math.tan(theta)
+    t = (theory.tail_length(a, d) + run) / theory.celerity(a, d, g) + 3.0 * math.sqrt(d / g)
+    return round(t, 2)

@@ -180,3 +180,18 @@ def run_scene(scene, threads: int | None = None, progress: bool | Progress = Fal
         progress = Progress(scene.t_end)
     rec, state, flume = simulate(scene, progress or None)
     return build_dataset(scene, flume, state, rec)
+
+
+def run_to_file(scene, path, threads: int | None = None, log=sys.stderr) -> str:
+    """Run a scene and write its netCDF file (atomically); progress and a summary go to
+    ``log``. Returns the run's status ("completed" or "diverged"): a diverged run is a result,
+    not an error, and its file is written all the same."""
+    from .io import write_netcdf
+
+    if not isinstance(scene, Scene):
+        scene = scene_from_dict(scene)
+    ds = run_scene(scene, threads=threads, progress=Progress(scene.t_end, stream=log, every=10.0))
+    write_netcdf(ds, path)
+    log.write(f"{ds.attrs['status']}: {ds.attrs['n_steps']} steps, {ds.attrs['n_particles']} "
+              f"particles, {ds.attrs['wall_time_s']:.1f} s; {ds.attrs['status_reason']}\n")
+    return ds.attrs["status"]

@@ -1,0 +1,32 @@
+# The study of Memarzadeh & Hejazi (2012): the 21 run-up cases of Table 2, the particle-spacing
+# convergence and the time-step runs, gathered into netCDF with the Eq. 25 fit and the
+# paper's figures. Run with `snakemake -j2` (settings in profiles/default/).
+from snakemake.utils import min_version, validate
+
+min_version("8.0")
+
+
+configfile: "config.yaml"
+
+
+validate(config, "workflow/schemas/config.schema.yaml")
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/simulate.smk"
+include: "workflow/rules/gather.smk"
+include: "workflow/rules/figures.smk"
+
+
+localrules:
+    all,
+    gather_runup,
+    gather_convergence,
+    figures,
+
+
+rule all:
+    input:
+        "results/runup.nc",
+        "results/convergence.nc",
+        expand("results/figures/{fig}.{ext}", fig=FIGURES, ext=["png", "pdf"]),

@@ -1,0 +1,195 @@
+"""The paper's study as library functions: scenes of the Table 2 cases, the convergence and
+time-step runs, and the gathering of their files into xarray datasets with the Eq. 25 fit, the
+Hall & Watts comparison (Eq. 24) and the convergence order (Eq. 23).
+
+The Snakemake workflow calls these; they know nothing of Snakemake.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import xarray as xr
+
+from . import __version__, theory
+from .io import CF_GLOBAL, read_netcdf
+from .provenance import attributes as provenance
+from .scenes import SLOPE_ANGLE, runup_end_time
+
+
+def runup_scene(case: dict, runup: dict, defaults: dict | None = None) -> dict:
+    """Scene of one Table 2 case (keys test, a, d, slope) with the study settings ``runup``."""
+    t_end = runup["t_end"]
+    if t_end == "auto":
+        t_end = runup_end_time(case["a"], case["d"], case["slope"])
+    raw = dict(defaults or {})
+    raw.update({"name": f"Table 2 test {case['test']}", "dr": runup["dr"], "depth": case["d"],
+                "wave": {"amplitude": case["a"]}, "structure": case["slope"],
+                "t_end": float(t_end), "dt": runup["dt"]})
+    return raw
+
+
+def convergence_scene(dr: float, conv: dict, defaults: dict | None = None) -> dict:
+    raw = dict(defaults or {})
+    raw.update({"name": f"convergence dr = {dr:g} m", "dr": dr, "depth": conv["d"],
+                "wave": {"amplitude": conv["a"]}, "structure": "none",
+                "t_end": conv["t_end"], "dt": conv["dt"]})
+    return raw
+
+
+def timestep_scene(dt: float, ts: dict, defaults: dict | None = None) -> dict:
+    raw = dict(defaults or {})
+    snaps = sorted({0.0, float(ts["profile_time"])})
+    raw.update({"name": f"time step dt = {dt:g} s", "dr": ts["dr"], "depth": ts["d"],
+                "wave": {"amplitude": ts["a"]}, "structure": "none", "t_end": ts["t_end"],
+                "dt": dt, "snapshots": snaps})
+    return raw
+
+
+def fit_quadratic(x, y):
+    """Least-squares y = c2 x^2 + c1 x + c0; returns (coefficients c2, c1, c0), their standard
+    errors (NaN with fewer than four points; all NaN with fewer than three distinct x)."""
+    x = np.asarray(x, float)
+    y = np.asarray(y, float)
+    a = np.vander(x, 3)
+    if x.size < 3 or np.linalg.matrix_rank(a) < 3:
+        return np.full(3, np.nan), np.full(3, np.nan)  # fewer than three distinct a/d
+    coef, *_ = np.linalg.lstsq(a, y, rcond=None)
+    if x.size <= 3:
+        return coef, np.full(3, np.nan)
+    resid = y - a @ coef
+    s2 = resid @ resid / (x.size - 3)
+    cov = s2 * np.linalg.inv(a.T @ a)
+    return coef, np.sqrt(np.diag(cov))
+
+
+def _attrs(title, config_text):
+    out = dict(CF_GLOBAL)
+    out["title"] = title
+    out.update(provenance())
+    out["study_config"] = config_text
+    out["history"] = f"gathered by isph {__version__}"
+    return out
+
+
+def gather_runup(paths, cases, config_text="") -> xr.Dataset:
+    """results/runup.nc: one entry per Table 2 case, the Eq. 25 fit over the completed cases,
+    and Hall & Watts (Eq. 24) with the relative difference on the 45 degree slope."""
+    runs = [read_netcdf(p) for p in paths]
+    n = len(cases)
+    a = np.array([c["a"] for c in cases], float)
+    d = np.array([c["d"] for c in cases], float)
+    slope = np.array([c["slope"] for c in cases], dtype=object)
+    slope_deg = np.array([math.degrees(SLOPE_ANGLE[s]) for s in slope])
+    status = np.array([r.attrs["status"] for r in runs], dtype=object)
+    runup = np.array([float(r.attrs["max_runup"]) for r in runs])
+    s = a / d
+    r_over_d = runup / d
+    done = (status == "completed") & np.isfinite(runup)
+    coef, se = fit_quadratic(s[done], r_over_d[done])
+    hw = theory.hall_watts(s)
+    rel_hw = np.where(slope_deg == 45.0, (r_over_d - hw) / hw, np.nan)
+    case = xr.Variable(("case",), np.arange(1, n + 1, dtype=np.int32),
+                       {"long_name": "case number (row of Table 2)", "units": "1"})
+
+    def var(data, units, long_name, **kw):
+        attrs = {"long_name": long_name}
+        if units is not None:
+            attrs["units"] = units
+        attrs.update(kw)
+        return xr.Variable(("case",), data, attrs)
+
+    data = {
+        "test": var(np.array([c["test"] for c in cases], np.int32), "1", "test number of Table 2"),
+        "a": var(a, "m", "solitary-wave amplitude"),
+        "d": var(d, "m", "still-water depth"),
+        "a_over_d": var(s, "1", "relative amplitude a/d"),
+        "slope": var(slope.astype(str), None, "structure slope, vertical:horizontal"),
+        "slope_deg": var(slope_deg, "degree", "structure slope angle from the horizontal"),
+        "runup": var(runup, "m", "maximum run-up above still water"),
+        "runup_over_d": var(r_over_d, "1", "relative run-up R/d"),
+        "status": var(status.astype(str), None, "run status (completed or diverged)"),
+        "n_particles": var(np.array([r.attrs["n_particles"] for r in runs], np.int32), "1",
+                           "particles in this run"),
+        "paper_n_particles": var(np.array([c.get("paper_n_particles", -1) for c in cases], np.int32),
+                                 "1", "particles in the paper's run (Table 2)"),
+        "wall_time_s": var(np.array([r.attrs["wall_time_s"] for r in runs]), "s",
+                           "wall-clock time of the run"),
+        "hall_watts_runup_over_d": var(hw, "1", "Hall and Watts (1953) R/d = 3.1 (a/d)^1.15 (Eq. 24)"),
+        "relative_difference_hall_watts": var(rel_hw, "1",
+                                              "(R/d - Hall-Watts) / Hall-Watts on the 45 degree slope"),
+        "paper_fit_runup_over_d": var(theory.paper_runup_fit(s), "1",
+                                      "the paper's fit R/d = 2.95 (a/d)^2 + 1.11 (a/d) + 0.05 (Eq. 25)"),
+    }
+    power = xr.Variable(("power",), np.array([2, 1, 0], np.int32),
+                        {"long_name": "power k of a/d of the coefficient c_k in "
+                                      "R/d = c2 (a/d)^2 + c1 (a/d) + c0", "units": "1"})
+    data["fit_coefficient"] = xr.Variable(("power",), coef, {"long_name": "least-squares Eq. 25 fit to the completed cases", "units": "1"})
+    data["fit_standard_error"] = xr.Variable(("power",), se, {"long_name": "standard error of the fit coefficient", "units": "1"})
+    data["paper_coefficient"] = xr.Variable(("power",), np.array(theory.PAPER_EQ25), {"long_name": "coefficient of the paper's Eq. 25", "units": "1"})
+    ds = xr.Dataset(data, coords={"case": case, "power": power},
+                    attrs=_attrs("Solitary-wave run-up on steep slopes: the 21 cases of Table 2", config_text))
+    ds.attrs["n_completed"] = int(done.sum())
+    ds.attrs["n_diverged"] = int((~done).sum())
+    ds.attrs["run_isph_versions"] = ", ".join(sorted({r.attrs["isph_version"] for r in runs}))
+    ds.attrs["run_git_commits"] = ", ".join(sorted({r.attrs["git_commit"] for r in runs}))
+    return ds
+
+
+def crest_errors(run: xr.Dataset):
+    """E = |H - a| / a over the run (t > 0) [-]: (E(t), mean, max) as the paper reports them."""
+    a = float(run.attrs["scene_wave_amplitude"])
+    t = run.time.values
+    e = np.abs(run.crest_elevation.values - a) / a
+    e = e[t > 0]
+    return e, float(np.nanmean(e)), float(np.nanmax(e))
+
+
+def gather_convergence(paths, spacings, config_text="") -> xr.Dataset:
+    """results/convergence.nc: crest height against time per spacing, the mean and max errors,
+    and the order n of Eq. 23 fitted to the mean and to the max errors."""
+    runs = [read_netcdf(p) for p in paths]
+    spacings = np.asarray(spacings, float)
+    order = np.argsort(spacings)[::-1]
+    runs = [runs[i] for i in order]
+    spacings = spacings[order]
+    times = [r.time.values for r in runs]
+    n_t = max(t.size for t in times)
+    time = times[int(np.argmax([t.size for t in times]))]
+    crest = np.full((spacings.size, n_t), np.nan)
+    crest_x = np.full((spacings.size, n_t), np.nan)
+    means, maxes = [], []
+    for k, r in enumerate(runs):
+        crest[k, :r.sizes["time"]] = r.crest_elevation.values
+        crest_x[k, :r.sizes["time"]] = r.crest_x.values
+        _, m, x = crest_errors(r)
+        means.append(m)
+        maxes.append(x)
+    status = np.array([r.attrs["status"] for r in runs])
+    ok = status == "completed"
+    n_mean, se_mean = theory.convergence_order(spacings[ok], np.asarray(means)[ok])
+    n_max, se_max = theory.convergence_order(spacings[ok], np.asarray(maxes)[ok])
+    a = float(runs[0].attrs["scene_wave_amplitude"])
+    d = float(runs[0].attrs["scene_depth"])
+    dr_attrs = {"long_name": "initial particle spacing", "units": "m"}
+    ds = xr.Dataset(
+        {
+            "crest_elevation": (("dr", "time"), crest, {"long_name": "crest elevation above still water", "units": "m"}),
+            "crest_x": (("dr", "time"), crest_x, {"long_name": "crest position", "units": "m"}),
+            "error_mean": (("dr",), np.asarray(means), {"long_name": "mean over the run of |H - a| / a", "units": "1"}),
+            "error_max": (("dr",), np.asarray(maxes), {"long_name": "max over the run of |H - a| / a", "units": "1"}),
+            "status": (("dr",), status.astype(str), {"long_name": "run status"}),
+            "n_particles": (("dr",), np.array([r.attrs["n_particles"] for r in runs], np.int32), {"long_name": "particles", "units": "1"}),
+            "wall_time_s": (("dr",), np.array([r.attrs["wall_time_s"] for r in runs]), {"long_name": "wall-clock time of the run", "units": "s"}),
+        },
+        coords={"dr": ("dr", spacings, dr_attrs),
+                "time": ("time", time, runs[0].time.attrs)},
+        attrs=_attrs("Solitary-wave propagation: convergence with particle spacing", config_text),
+    )
+    ds.attrs.update({"amplitude_m": a, "depth_m": d,
+                     "order_from_mean_error": n_mean, "order_from_mean_error_se": se_mean,
+                     "order_from_max_error": n_max, "order_from_max_error_se": se_max,
+                     "paper_order": 1.8, "paper_error_mean_dr002": 0.1072,
+                     "paper_error_mean_dr001": 0.03, "paper_error_max_dr002": 0.125,
+                     "paper_error_max_dr001": 0.057})
+    return ds

@@ -1,0 +1,62 @@
+# One simulation job per run. Each job is one Numba thread: two jobs on two cores beat one job
+# on two threads (see benchmarks/), and oversubscribed Numba pools slow down tenfold.
+
+
+rule runup_case:
+    output:
+        "results/runs/runup/test{test}.nc",
+    params:
+        scene=lambda w: runup_scene(CASES[w.test], config["runup"], DEFAULTS),
+        solver=SOLVER,
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=60,
+    conda:
+        "../envs/isph.yaml"
+    log:
+        "results/logs/runup/test{test}.log",
+    benchmark:
+        "results/benchmarks/runup/test{test}.tsv"
+    script:
+        "../scripts/run_scene.py"
+
+
+rule convergence_run:
+    output:
+        "results/runs/convergence/dr{dr}.nc",
+    params:
+        scene=lambda w: convergence_scene(SPACINGS[w.dr], config["convergence"], DEFAULTS),
+        solver=SOLVER,
+    threads: 1
+    resources:
+        mem_mb=4000,
+        runtime=120,
+    conda:
+        "../envs/isph.yaml"
+    log:
+        "results/logs/convergence/dr{dr}.log",
+    benchmark:
+        "results/benchmarks/convergence/dr{dr}.tsv"
+    script:
+        "../scripts/run_scene.py"
+
+
+rule timestep_run:
+    output:
+        "results/runs/timestep/dt{dt}.nc",
+    params:
+        scene=lambda w: timestep_scene(STEPS[w.dt], config["timestep"], DEFAULTS),
+        solver=SOLVER,
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=60,
+    conda:
+        "../envs/isph.yaml"
+    log:
+        "results/logs/timestep/dt{dt}.log",
+    benchmark:
+        "results/benchmarks/timestep/dt{dt}.tsv"
+    script:
+        "../scripts/run_scene.py"
