@@ -23,10 +23,12 @@ localrules:
     gather_runup,
     gather_convergence,
     figures,
+    summary,
 
 
 rule all:
     input:
         "results/runup.nc",
         "results/convergence.nc",
+        "results/summary.md",
         expand("results/figures/{fig}.{ext}", fig=FIGURES, ext=["png", "pdf"]),

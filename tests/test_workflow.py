@@ -1,0 +1,108 @@
+"""The Snakemake study (issue 3): the committed DAG, and a small config end to end."""
+import json
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import xarray as xr
+import yaml
+
+from cf import cf_check
+
+ROOT = Path(__file__).resolve().parent.parent
+SNAKEFILE = ROOT / "Snakefile"
+
+SMALL = {
+    "scene_defaults": {"output_interval": 0.02},
+    "runup": {"dr": 0.04, "dt": 0.002, "t_end": 0.1, "cases": [
+        {"test": 4, "a": 0.06, "d": 0.2, "slope": "1:1", "paper_n_particles": 2899},
+        {"test": 5, "a": 0.08, "d": 0.2, "slope": "1:1", "paper_n_particles": 3059},
+        {"test": 9, "a": 0.06, "d": 0.2, "slope": "2:1", "paper_n_particles": 2564},
+        {"test": 21, "a": 0.08, "d": 0.2, "slope": "vertical", "paper_n_particles": 2597},
+        {"test": 22, "a": 0.04, "d": 0.2, "slope": "vertical"},
+    ]},
+    "convergence": {"a": 0.06, "d": 0.2, "t_end": 0.1, "dt": 0.002, "spacings": [0.05, 0.04, 0.03]},
+    "timestep": {"a": 0.06, "d": 0.2, "dr": 0.04, "t_end": 0.1, "steps": [0.002, 0.004],
+                 "profile_time": 0.06},
+}
+
+
+def snakemake(*args, cwd=ROOT, timeout=900):
+    return subprocess.run([sys.executable, "-m", "snakemake", "-s", str(SNAKEFILE), *args],
+                          cwd=cwd, capture_output=True, text=True, timeout=timeout)
+
+
+def test_committed_config_plans_the_whole_study():
+    proc = snakemake("-n", "-j2", "--quiet", "rules")
+    assert proc.returncode == 0, proc.stderr
+    counts = dict(re.findall(r"^(\w+)\s+(\d+)$", proc.stdout + proc.stderr, re.M))
+    config = yaml.safe_load((ROOT / "config.yaml").read_text())
+    assert int(counts["runup_case"]) == 21 == len(config["runup"]["cases"])
+    assert int(counts["convergence_run"]) == len(config["convergence"]["spacings"]) == 3
+    assert int(counts["timestep_run"]) == 2
+
+
+def test_lint_is_clean():
+    proc = snakemake("--lint")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "Lints for" not in proc.stdout + proc.stderr
+
+
+def test_config_is_validated_against_the_schema(tmp_path):
+    bad = json.loads(json.dumps(SMALL))
+    bad["runup"]["cases"][0]["slope"] = "3:1"
+    (tmp_path / "config.yaml").write_text(yaml.safe_dump(bad))
+    proc = snakemake("-n", "-j1", "--directory", str(tmp_path), "--configfile",
+                     str(tmp_path / "config.yaml"))
+    assert proc.returncode != 0
+    assert "3:1" in proc.stdout + proc.stderr
+
+
+@pytest.fixture(scope="module")
+def small_study(tmp_path_factory):
+    work = tmp_path_factory.mktemp("study")
+    (work / "config.yaml").write_text(yaml.safe_dump(SMALL))
+    args = ("-j2", "--directory", str(work), "--configfile", str(work / "config.yaml"))
+    first = snakemake(*args)
+    assert first.returncode == 0, first.stdout[-3000:] + first.stderr[-3000:]
+    second = snakemake(*args)
+    return work, second
+
+
+@pytest.mark.slow
+def test_small_study_end_to_end(small_study, tmp_path):
+    work, _ = small_study
+    runup = xr.open_dataset(work / "results/runup.nc", decode_times=False)
+    for name in ("test", "a", "d", "a_over_d", "slope", "slope_deg", "runup", "runup_over_d",
+                 "status", "n_particles", "paper_n_particles", "wall_time_s", "fit_coefficient",
+                 "fit_standard_error", "paper_coefficient", "hall_watts_runup_over_d",
+                 "relative_difference_hall_watts"):
+        assert name in runup, name
+    assert runup.sizes["case"] == 5
+    assert list(runup.test.values) == [4, 5, 9, 21, 22]
+    assert runup.slope_deg.values[0] == pytest.approx(45.0)
+    assert set(runup.status.values) <= {"completed", "diverged"}
+    assert "study_config" in runup.attrs and "git_commit" in runup.attrs
+    conv = xr.open_dataset(work / "results/convergence.nc", decode_times=False)
+    for name in ("crest_elevation", "error_mean", "error_max"):
+        assert name in conv, name
+    assert conv.sizes["dr"] == 3
+    assert "order_from_mean_error" in conv.attrs
+    summary = (work / "results/summary.md").read_text()
+    assert "| 21 |" in summary and "Order n of Eq. 23" in summary
+    for fig in ("fig1", "fig2", "fig4", "fig6"):
+        for ext in ("png", "pdf"):
+            assert (work / "results/figures" / f"{fig}.{ext}").stat().st_size > 1000
+    for path in (work / "results/runup.nc", work / "results/convergence.nc",
+                 work / "results/runs/runup/test04.nc"):
+        errors, _ = cf_check(path, tmp_path)
+        assert errors == 0, path
+
+
+@pytest.mark.slow
+def test_rerun_does_nothing(small_study):
+    _, second = small_study
+    assert second.returncode == 0
+    assert "Nothing to be done" in second.stdout + second.stderr
