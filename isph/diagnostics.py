@@ -21,6 +21,9 @@ count as water.
   from the toe; the stretch ends at the first crossing below 1/2, and the run-up is the
   elevation of that point of the face above still water. Water that left the tongue (a
   splash above it, a jet off a vertical wall) does not count until it lands connected.
+- highest-particle run-up (``runup_particle``), for comparison with particle plots: the
+  elevation above still water of the highest fluid particle within 2 dr of the face that has
+  at least two fluid neighbours within 2 h (a lone drop does not count; a thin jet does).
 """
 from __future__ import annotations
 
@@ -141,6 +144,29 @@ def runup_from_profile(s, phi, tangent):
         k = dry[0]
         s_tip = s[k - 1] + (phi[k - 1] - 0.5) / (phi[k - 1] - phi[k]) * (s[k] - s[k - 1])
     return float(s_tip * tangent[1])
+
+
+def runup_particle(face, x, z, kind, dr, h, depth):
+    """Highest-particle run-up [m] above still water (see the module docstring), NaN when no
+    fluid particle is near the face."""
+    from scipy.spatial import cKDTree
+
+    origin, t, n, _length = face
+    fluid = kind == FLUID
+    fx, fz = x[fluid], z[fluid]
+    rel_x, rel_z = fx - origin[0], fz - origin[1]
+    normal = rel_x * n[0] + rel_z * n[1]
+    along = rel_x * t[0] + rel_z * t[1]
+    near = (normal >= 0.0) & (normal <= 2.0 * dr) & (along >= 0.0)
+    if not near.any():
+        return math.nan
+    tree = cKDTree(np.c_[fx, fz])
+    pts = np.c_[fx[near], fz[near]]
+    counts = np.array([len(c) - 1 for c in tree.query_ball_point(pts, 2.0 * h)])
+    ok = counts >= 2
+    if not ok.any():
+        return math.nan
+    return float(fz[near][ok].max() - depth)
 
 
 def blow_up_check(x, z, u, w, p, kind, flume, speed_limit):

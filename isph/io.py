@@ -3,12 +3,14 @@
 Layout (the names are the contract):
 
 - ``time``: output times [s], with ``crest_elevation``, ``crest_x`` and, where there is a
-  structure, ``runup`` (see :mod:`isph.diagnostics` for what each measures);
+  structure, ``runup`` and ``runup_particle`` (see :mod:`isph.diagnostics` for what each
+  measures);
 - ``snapshot_time`` x ``particle``: ``x``, ``z``, ``u``, ``w``, ``p``, ``rho``, and
   ``kind(particle)`` (0 fluid, 1 wall, 2 dummy);
 - ``step``: ``step_time``, ``dt``, ``ppe_iterations``, ``ppe_residual``, ``n_free_surface``,
   ``n_kept_inside``;
 - global attributes: every scene parameter (``scene_*``), the scene as YAML, ``max_runup``,
+  ``max_runup_particle``,
   ``status``, ``status_reason``, counts, ``wall_time_s`` and provenance.
 """
 from __future__ import annotations
@@ -83,6 +85,10 @@ def build_dataset(scene, flume, state, rec) -> xr.Dataset:
         data["runup"] = _var(("time",), rec.runup[:n_time], "m",
                              "run-up: elevation above still water of the upper end of the wet "
                              "stretch of the structure face connected to the toe")
+        data["runup_particle"] = _var(("time",), rec.runup_particle[:n_time], "m",
+                                      "highest-particle run-up: elevation above still water of "
+                                      "the highest fluid particle within 2 dr of the structure "
+                                      "face with two or more fluid neighbours")
     n_snap = len(rec.snapshot_time)
     n = state.x.shape[0]
     snap_names = {
@@ -119,10 +125,13 @@ def build_dataset(scene, flume, state, rec) -> xr.Dataset:
         "step": _var(("step",), np.arange(1, len(rec.dt) + 1, dtype=np.int32), "1", "step number"),
     }
     runup = np.asarray(rec.runup, float)
+    runup_p = np.asarray(rec.runup_particle, float)
     attrs = dict(CF_GLOBAL)
     attrs.update(_scene_attributes(scene))
     attrs.update({
         "max_runup": float(np.nanmax(runup)) if runup.size and np.isfinite(runup).any() else np.nan,
+        "max_runup_particle": (float(np.nanmax(runup_p)) if runup_p.size and np.isfinite(runup_p).any()
+                               else np.nan),
         "status": rec.status,
         "status_reason": rec.status_reason or "none",
         "n_particles": int(n),

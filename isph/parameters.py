@@ -239,5 +239,5 @@ def keys_table() -> str:
     rows = ["| key | unit | allowed | default | meaning |", "| --- | --- | --- | --- | --- |"]
     for key, (unit, allowed, default, desc) in KEYS.items():
         dflt = "required" if default is REQUIRED else f"`{default}`"
-        rows.append(f"| `{key}` | {unit} | {allowed} | {dflt} | {desc} |")
+        rows.append(f"| `{key}` | {unit} | {allowed.replace(' | ', ' or ')} | {dflt} | {desc} |")
     return "\n".join(rows)

@@ -99,7 +99,12 @@ def fig4(runup, stem):
     fig, ax = plt.subplots(figsize=(6, 4.5))
     s = np.linspace(0.05, 0.45, 100)
     ax.plot(s, theory.hall_watts(s), "k-", label="Hall & Watts (1953), Eq. 24")
+    ax.plot(s, theory.paper_runup_fit(s), "k--", lw=1, label="the paper's fit, Eq. 25 (all slopes)")
     _runup_points(ax, runup, runup.slope_deg.values == 45.0)
+    m = runup.slope_deg.values == 45.0
+    if "runup_particle_over_d" in runup:
+        ax.plot(runup.a_over_d[m], runup.runup_particle_over_d[m], "x", color="C0", ls="none",
+                label="ISPH 1:1, highest connected particle")
     ax.set_xlabel("relative amplitude a/d [-]")
     ax.set_ylabel("relative run-up R/d [-]")
     ax.set_title("Fig. 4: run-up on a 1:1 (45 degree) slope")

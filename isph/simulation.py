@@ -29,6 +29,7 @@ class Record:
     crest_elevation: list = field(default_factory=list)
     crest_x: list = field(default_factory=list)
     runup: list = field(default_factory=list)
+    runup_particle: list = field(default_factory=list)
     step_time: list = field(default_factory=list)
     dt: list = field(default_factory=list)
     ppe_iterations: list = field(default_factory=list)
@@ -97,6 +98,8 @@ def _measure(rec: Record, t, state, flume, scene, gauges, face):
     if face is not None:
         rec.runup.append(diagnostics.runup(face, state.x, state.z, state.kind, scene.dr, scene.h,
                                            scene.depth))
+        rec.runup_particle.append(diagnostics.runup_particle(face, state.x, state.z, state.kind,
+                                                             scene.dr, scene.h, scene.depth))
 
 
 def _snapshot(rec: Record, t, state):

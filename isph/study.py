@@ -83,6 +83,7 @@ def gather_runup(paths, cases, config_text="") -> xr.Dataset:
     slope_deg = np.array([math.degrees(SLOPE_ANGLE[s]) for s in slope])
     status = np.array([r.attrs["status"] for r in runs], dtype=object)
     runup = np.array([float(r.attrs["max_runup"]) for r in runs])
+    runup_p = np.array([float(r.attrs.get("max_runup_particle", np.nan)) for r in runs])
     s = a / d
     r_over_d = runup / d
     done = (status == "completed") & np.isfinite(runup)
@@ -108,6 +109,9 @@ def gather_runup(paths, cases, config_text="") -> xr.Dataset:
         "slope_deg": var(slope_deg, "degree", "structure slope angle from the horizontal"),
         "runup": var(runup, "m", "maximum run-up above still water"),
         "runup_over_d": var(r_over_d, "1", "relative run-up R/d"),
+        "runup_particle": var(runup_p, "m", "maximum highest-particle run-up above still water "
+                                            "(highest connected fluid particle at the face)"),
+        "runup_particle_over_d": var(runup_p / d, "1", "relative highest-particle run-up"),
         "status": var(status.astype(str), None, "run status (completed or diverged)"),
         "n_particles": var(np.array([r.attrs["n_particles"] for r in runs], np.int32), "1",
                            "particles in this run"),

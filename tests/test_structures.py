@@ -79,6 +79,14 @@ def test_runup_rule_ignores_a_splash_above_the_tongue(theta):
     r_splash = runup(face, np.append(x, p[0]), np.append(z, p[1]), np.append(kind, FLUID), dr,
                      1.2 * dr, depth)
     assert r_splash == pytest.approx(r_clean, abs=1e-12)
+    # the highest-particle measure sees the tongue's top particle and ignores the lone drop
+    from isph.diagnostics import runup_particle
+    fluid = kind == FLUID
+    top = z[fluid][(np.c_[x, z][fluid] @ face[2]) <= 2 * dr].max() - depth
+    rp = runup_particle(face, np.append(x, p[0]), np.append(z, p[1]), np.append(kind, FLUID),
+                        dr, 1.2 * dr, depth)
+    assert rp == pytest.approx(top, abs=1e-12)
+    assert rp < s_splash * math.sin(theta) - depth - 0.05
 
 
 def test_runup_profile_needs_connection_to_the_toe():

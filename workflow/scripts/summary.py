@@ -9,16 +9,17 @@ sm = snakemake  # noqa: F821 (injected by Snakemake)
 
 
 def runup_table(ru):
-    rows = ["| test | a [m] | d [m] | a/d | slope | R [m] | R/d | Eq. 25 R/d | Hall-Watts R/d | "
-            "status | particles (paper) | wall time [s] |",
-            "| ---: | ---: | ---: | ---: | :---: | ---: | ---: | ---: | ---: | :---: | ---: | ---: |"]
+    rows = ["| test | a [m] | d [m] | a/d | slope | R [m] | R/d | R/d, top particle | Eq. 25 R/d | "
+            "Hall-Watts R/d | status | particles (paper) | wall time [s] |",
+            "| ---: | ---: | ---: | ---: | :---: | ---: | ---: | ---: | ---: | ---: | :---: | ---: | ---: |"]
     for k in range(ru.sizes["case"]):
         hw = float(ru.hall_watts_runup_over_d[k])
         hw_text = f"{hw:.3f}" if ru.slope_deg.values[k] == 45.0 else f"({hw:.3f})"
         rows.append(
             f"| {int(ru.test[k])} | {float(ru.a[k]):.2f} | {float(ru.d[k]):.1f} | "
             f"{float(ru.a_over_d[k]):.2f} | {ru.slope.values[k]} | {float(ru.runup[k]):.4f} | "
-            f"{float(ru.runup_over_d[k]):.3f} | {float(ru.paper_fit_runup_over_d[k]):.3f} | "
+            f"{float(ru.runup_over_d[k]):.3f} | {float(ru.runup_particle_over_d[k]):.3f} | "
+            f"{float(ru.paper_fit_runup_over_d[k]):.3f} | "
             f"{hw_text} | {ru.status.values[k]} | {int(ru.n_particles[k])} "
             f"({int(ru.paper_n_particles[k])}) | {float(ru.wall_time_s[k]):.0f} |")
     return "\n".join(rows)
