@@ -5,6 +5,8 @@ import sys
 import numpy as np
 import xarray as xr
 
+from isph.study import fit_quadratic
+
 sm = snakemake  # noqa: F821 (injected by Snakemake)
 
 
@@ -31,6 +33,10 @@ def fit_table(ru):
     for k, name in enumerate(["c2 (a/d)^2", "c1 (a/d)", "c0"]):
         rows.append(f"| {name} | {float(ru.fit_coefficient[k]):.3f} | "
                     f"{float(ru.fit_standard_error[k]):.3f} | {float(ru.paper_coefficient[k]):.2f} |")
+    done = ru.status.values == "completed"
+    pc, pse = fit_quadratic(ru.a_over_d.values[done], ru.runup_particle_over_d.values[done])
+    rows.append(f"| the same fit to the highest-particle run-up | "
+                + " / ".join(f"{c:.3f} ({e:.3f})" for c, e in zip(pc, pse)) + " | | |")
     hw = ru.relative_difference_hall_watts.values
     m = np.isfinite(hw)
     rows.append("")
