@@ -107,7 +107,9 @@ def pressure_gradient(x, z, p, rho, kind, parent, free_surface, start, index, ma
 
 @parallel
 def laplacian_coefficients(x, z, rho, start, index, mass, h, eta):
-    """Pair coefficients A_ij of the pressure Laplacian of Eq. 17 [m^3/kg per m^2 ... 1/(kg/m)]:
+    """Pair coefficients A_ij [m/kg] of the pressure Laplacian of Eq. 17, with m_j the mass per
+    unit width [kg/m], rho in kg/m^3 and r in m, so that A_ij P [1/s^2] is a term of
+    div((1/rho) grad P):
 
         lap_i(P) = sum_j A_ij (P_i - P_j),
         A_ij = m_j 8 / (rho_i + rho_j)^2 * r_ij . grad_i W_ij / (|r_ij|^2 + eta^2)  (<= 0).
@@ -129,7 +131,8 @@ def laplacian_coefficients(x, z, rho, start, index, mass, h, eta):
 
 @parallel
 def apply_laplacian(p, start, index, coeff):
-    """lap_i(P) = sum_j A_ij (P_i - P_j) of Eq. 17 for a given pressure field [Pa m^3/kg / m^2]."""
+    """div((1/rho) grad P)_i = sum_j A_ij (P_i - P_j) of Eq. 17 [1/s^2] for a pressure field P [Pa]
+    and the coefficients of :func:`laplacian_coefficients`."""
     n = start.shape[0] - 1
     out = np.empty(n)
     for i in prange(n):

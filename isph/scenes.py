@@ -125,10 +125,6 @@ class Particles:
     def n(self) -> int:
         return self.x.shape[0]
 
-    @property
-    def n_fluid(self) -> int:
-        return int(np.count_nonzero(self.kind == FLUID))
-
 
 def _round_up(value, dr):
     return math.ceil(value / dr - 1e-9) * dr
