@@ -4,7 +4,8 @@ import math
 import numpy as np
 import pytest
 
-from isph.diagnostics import runup, runup_from_profile
+from isph import theory
+from isph.diagnostics import runup, runup_from_profile, runup_particle
 from isph.operators import DUMMY, FLUID, WALL
 from isph.parameters import STRUCTURES
 from isph.scenes import build_flume, build_particles
@@ -80,7 +81,6 @@ def test_runup_rule_ignores_a_splash_above_the_tongue(theta):
                      1.2 * dr, depth)
     assert r_splash == pytest.approx(r_clean, abs=1e-12)
     # the highest-particle measure sees the tongue's top particle and ignores the lone drop
-    from isph.diagnostics import runup_particle
     fluid = kind == FLUID
     top = z[fluid][(np.c_[x, z][fluid] @ face[2]) <= 2 * dr].max() - depth
     rp = runup_particle(face, np.append(x, p[0]), np.append(z, p[1]), np.append(kind, FLUID),
@@ -99,7 +99,6 @@ def test_runup_profile_needs_connection_to_the_toe():
 def test_flume_layout_rule():
     sc = scene(structure="1:1", wave={"amplitude": 0.06})
     flume = build_flume(sc)
-    from isph import theory
     tail = theory.tail_length(0.06, 0.2)
     assert flume.crest_x == pytest.approx(tail, abs=sc.dr)
     assert flume.x_toe == pytest.approx(2 * tail, abs=2 * sc.dr)
