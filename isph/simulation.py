@@ -19,7 +19,7 @@ from .neighbours import neighbour_list
 from .kernels import SUPPORT
 from .parameters import Scene, scene_from_dict
 from .scenes import Flume, Particles, build_particles
-from .step import Constants, advance, reference_density
+from .step import Constants, Workspace, advance, reference_density
 
 
 @dataclass
@@ -134,9 +134,10 @@ def simulate(scene: Scene, progress: Progress | None = None):
         _snapshot(rec, t, state)
         snaps.pop(0)
     rec.status = "completed"
+    work = Workspace()  # solver memory carried from step to step (part of a checkpoint)
     while t < scene.t_end - 1e-9:
         dt = min(time_step(scene, state), scene.t_end - t)
-        report = advance(state, c, dt, flume)
+        report = advance(state, c, dt, flume, work)
         t += dt
         n += 1
         rec.step_time.append(t)

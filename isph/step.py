@@ -56,6 +56,15 @@ def reference_density(mass, dr, h):
     return mass * sum(kernel_w(float(rr), h) for rr in r)
 
 
+class Workspace:
+    """What one step hands to the next, owned by the simulation and passed to :func:`advance`:
+    solver memory (the PPE preconditioner) and reusable buffers. Picklable, so a checkpoint
+    that stores it restarts the run exactly where it stopped."""
+
+    def __init__(self):
+        self.ppe = None
+
+
 @dataclass
 class StepReport:
     ppe_iterations: int
@@ -65,8 +74,12 @@ class StepReport:
     n_kept_inside: int
 
 
-def advance(state: Particles, c: Constants, dt: float, flume: Flume) -> StepReport:
-    """Advance ``state`` in place by one step of ``dt`` [s] in ``flume``."""
+def advance(state: Particles, c: Constants, dt: float, flume: Flume,
+            work: Workspace | None = None) -> StepReport:
+    """Advance ``state`` in place by one step of ``dt`` [s] in ``flume``; ``work`` carries
+    solver memory from step to step (a fresh one when None)."""
+    if work is None:
+        work = Workspace()
     x, z, u, w = state.x, state.z, state.u, state.w
     kind, parent = state.kind, state.parent
     fluid = kind == FLUID
