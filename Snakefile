@@ -22,7 +22,8 @@ localrules:
     all,
     gather_runup,
     gather_convergence,
-    figures,
+    gather_timestep,
+    figure,
     summary,
 
 
@@ -30,5 +31,6 @@ rule all:
     input:
         "results/runup.nc",
         "results/convergence.nc",
+        "results/timestep.nc",
         "results/summary.md",
         expand("results/figures/{fig}.{ext}", fig=FIGURES, ext=["png", "pdf"]),

@@ -10,7 +10,6 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from . import theory  # noqa: E402
-from .diagnostics import surface_elevation  # noqa: E402
 from .io import read_netcdf  # noqa: E402
 
 SLOPE_STYLE = {"1:1": ("o", "C0"), "2:1": ("s", "C1"), "4:1": ("^", "C2"), "8:1": ("D", "C3"),
@@ -25,41 +24,35 @@ def _save(fig, stem):
     plt.close(fig)
 
 
-def fig1(paths, stem, profile_time):
-    """Surface profiles against Eq. 21 at dr = 0.01 m for each time step, with the particles."""
-    runs = [read_netcdf(p) for p in paths]
-    fig, axes = plt.subplots(len(runs), 1, figsize=(9, 2.8 * len(runs)), squeeze=False,
-                             layout="constrained")
-    for ax, run in zip(axes[:, 0], runs):
-        a, d = run.attrs["scene_wave_amplitude"], run.attrs["scene_depth"]
-        dr, h = run.attrs["scene_dr"], run.attrs["scene_dr"] * run.attrs["scene_h_over_dr"]
-        dt = run.attrs["scene_dt"]
-        k = int(np.argmin(np.abs(run.snapshot_time.values - profile_time)))
-        t = float(run.snapshot_time[k])
-        fluid = run.kind.values == 0
-        x, z = run.x.values[k], run.z.values[k]
-        title = f"dt = {dt:g} s, t = {t:.2f} s ({run.attrs['status']})"
-        if abs(t - profile_time) > 1e-6 or not np.all(np.isfinite(x[fluid])):
-            ax.text(0.5, 0.5, f"no profile at t = {profile_time:g} s: run {run.attrs['status']}\n"
-                    f"{run.attrs['status_reason']}", transform=ax.transAxes, ha="center",
+def fig1(timestep, stem):
+    """Surface profiles against Eq. 21 for each time step, with the particles, from the
+    gathered time-step file (results/timestep.nc, :func:`isph.study.gather_timestep`)."""
+    n = timestep.sizes["dt"]
+    fig, axes = plt.subplots(n, 1, figsize=(9, 2.8 * n), squeeze=False, layout="constrained")
+    a, d = timestep.attrs["amplitude_m"], timestep.attrs["depth_m"]
+    t = timestep.attrs["profile_time_s"]
+    gx = timestep.gauge_x.values
+    for k, ax in enumerate(axes[:, 0]):
+        dt, status = float(timestep.dt[k]), str(timestep.status.values[k])
+        title = f"dt = {dt:g} s, t = {t:.2f} s ({status})"
+        ax.set_title(title)
+        if not timestep.has_profile.values[k]:
+            ax.text(0.5, 0.5, f"no profile at t = {t:g} s: run {status}\n"
+                    f"{timestep.status_reason.values[k]}", transform=ax.transAxes, ha="center",
                     va="center", fontsize=8, wrap=True)
-            ax.set_title(title)
             continue
-        x0 = run.attrs["flume_initial_crest_x"]
-        gx = np.linspace(0.0, run.attrs["flume_toe_x"], 800)
-        ax.plot(x[fluid], z[fluid] - d, ".", ms=1.5, color="0.6", label="fluid particles")
-        eta = surface_elevation(gx, x, z, run.kind.values, dr, h, d)
-        ax.plot(gx, eta, color="C0", lw=1.5, label="ISPH surface (fluid fraction 1/2)")
-        ax.plot(gx, theory.surface(gx, t, a, d, x0=x0), "k--", lw=1.2, label="Eq. 21")
+        ax.plot(timestep.fluid_x.values[k], timestep.fluid_z.values[k] - d, ".", ms=1.5,
+                color="0.6", label="fluid particles")
+        ax.plot(gx, timestep.surface_elevation.values[k], color="C0", lw=1.5,
+                label="ISPH surface (fluid fraction 1/2)")
+        ax.plot(gx, timestep.theory_surface_elevation.values, "k--", lw=1.2, label="Eq. 21")
         ax.set_ylim(-0.06, a * 1.6)
         ax.set_ylabel("elevation above still water [m]")
-        ax.set_title(title)
     axes[-1, 0].set_xlabel("x [m]")
     axes[0, 0].legend(loc="upper left", fontsize=8)
-    r0 = runs[0].attrs
-    fig.suptitle(f"Fig. 1: solitary wave a/d = {r0['scene_wave_amplitude'] / r0['scene_depth']:.2g}, "
-                 f"d = {r0['scene_depth']:g} m, dr = {r0['scene_dr']:g} m; particles below the "
-                 f"surface line, elevation above still water")
+    fig.suptitle(f"Fig. 1: solitary wave a/d = {a / d:.2g}, d = {d:g} m, "
+                 f"dr = {timestep.attrs['dr_m']:g} m; particles below the surface line, "
+                 f"elevation above still water")
     _save(fig, stem)
 
 
@@ -127,3 +120,25 @@ def fig6(runup, stem):
     ax.set_title("Fig. 6: run-up on steep slopes, R/d = c2 (a/d)^2 + c1 (a/d) + c0")
     ax.legend(fontsize=7)
     _save(fig, stem)
+
+
+# Each figure and the gathered file it is drawn from (results/<file>).
+FIGURE_SOURCES = {"fig1": "timestep.nc", "fig2": "convergence.nc", "fig4": "runup.nc",
+                  "fig6": "runup.nc"}
+_DRAW = {"fig1": fig1, "fig2": fig2, "fig4": fig4, "fig6": fig6}
+
+
+def draw_figures(sources: dict, out_dir, figures=None) -> list[Path]:
+    """Draw ``figures`` (default: all of FIGURE_SOURCES) into ``out_dir`` as PNG and PDF from
+    the gathered files, ``sources`` mapping a file name of FIGURE_SOURCES (e.g. "runup.nc")
+    to its path. Reads nothing else, so it runs on a fresh clone. Returns the PNGs written."""
+    out_dir = Path(out_dir)
+    figures = list(FIGURE_SOURCES) if figures is None else list(figures)
+    opened, written = {}, []
+    for name in figures:
+        source = FIGURE_SOURCES[name]
+        if source not in opened:
+            opened[source] = read_netcdf(sources[source])
+        _DRAW[name](opened[source], out_dir / name)
+        written.append(out_dir / f"{name}.png")
+    return written

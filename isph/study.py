@@ -197,3 +197,69 @@ def gather_convergence(paths, spacings, config_text="") -> xr.Dataset:
                      "paper_error_mean_dr001": 0.03, "paper_error_max_dr002": 0.125,
                      "paper_error_max_dr001": 0.057})
     return ds
+
+
+def gather_timestep(paths, steps, profile_time, config_text="") -> xr.Dataset:
+    """results/timestep.nc: what Fig. 1 and the summary need of the time-step runs, so that
+    they can be redrawn without the per-run files: per time step the fluid particles and the
+    free surface (fluid fraction 1/2) at ``profile_time`` [s], Eq. 21 at the same time, the
+    crest height over the run, and the run's status."""
+    from .diagnostics import surface_elevation
+
+    runs = [read_netcdf(p) for p in paths]
+    steps = np.asarray(steps, float)
+    first = runs[0].attrs
+    a, d = float(first["scene_wave_amplitude"]), float(first["scene_depth"])
+    gauge_x = np.linspace(0.0, float(first["flume_toe_x"]), 800)
+    n_fluid = max(int((r.kind.values == 0).sum()) for r in runs)
+    x_p = np.full((steps.size, n_fluid), np.nan, np.float32)
+    z_p = np.full((steps.size, n_fluid), np.nan, np.float32)
+    surface = np.full((steps.size, gauge_x.size), np.nan)
+    have_profile = np.zeros(steps.size, np.int8)
+    times = [r.time.values for r in runs]
+    time = times[int(np.argmax([t.size for t in times]))]
+    crest = np.full((steps.size, time.size), np.nan)
+    for k, run in enumerate(runs):
+        crest[k, :run.sizes["time"]] = run.crest_elevation.values
+        fluid = run.kind.values == 0
+        snap = run.snapshot_time.values
+        if snap.size == 0:
+            continue
+        i = int(np.argmin(np.abs(snap - profile_time)))
+        x, z = run.x.values[i], run.z.values[i]
+        if abs(snap[i] - profile_time) > 1e-6 or not np.all(np.isfinite(x[fluid])):
+            continue  # diverged before profile_time: Fig. 1 says so instead of a profile
+        have_profile[k] = 1
+        x_p[k, :fluid.sum()] = x[fluid]
+        z_p[k, :fluid.sum()] = z[fluid]
+        dr = float(run.attrs["scene_dr"])
+        surface[k] = surface_elevation(gauge_x, x, z, run.kind.values, dr,
+                                       dr * float(run.attrs["scene_h_over_dr"]), d)
+    x0 = float(first["flume_initial_crest_x"])
+
+    def per_run(name, dtype=None):
+        return np.array([r.attrs[name] for r in runs], dtype=dtype)
+
+    ds = xr.Dataset(
+        {
+            "fluid_x": (("dt", "fluid_particle"), x_p, {"long_name": f"fluid particle x at t = {profile_time:g} s", "units": "m"}),
+            "fluid_z": (("dt", "fluid_particle"), z_p, {"long_name": f"fluid particle z at t = {profile_time:g} s (from the bed)", "units": "m"}),
+            "surface_elevation": (("dt", "gauge_x"), surface, {"long_name": "free-surface elevation above still water (fluid fraction 1/2) at profile_time", "units": "m"}),
+            "theory_surface_elevation": (("gauge_x",), theory.surface(gauge_x, profile_time, a, d, x0=x0), {"long_name": "solitary-wave surface of Eq. 21 at profile_time", "units": "m"}),
+            "has_profile": (("dt",), have_profile, {"long_name": "1 when the run reached profile_time with finite positions", "units": "1"}),
+            "crest_elevation": (("dt", "time"), crest, {"long_name": "crest elevation above still water", "units": "m"}),
+            "status": (("dt",), per_run("status").astype(str), {"long_name": "run status"}),
+            "status_reason": (("dt",), per_run("status_reason").astype(str), {"long_name": "why the run stopped"}),
+            "n_steps": (("dt",), per_run("n_steps", np.int32), {"long_name": "time steps taken", "units": "1"}),
+            "n_particles": (("dt",), per_run("n_particles", np.int32), {"long_name": "particles", "units": "1"}),
+            "wall_time_s": (("dt",), per_run("wall_time_s", float), {"long_name": "wall-clock time of the run", "units": "s"}),
+        },
+        coords={"dt": ("dt", steps, {"long_name": "fixed time step", "units": "s"}),
+                "gauge_x": ("gauge_x", gauge_x, {"long_name": "gauge position along the flume", "units": "m"}),
+                "time": ("time", time, runs[0].time.attrs)},
+        attrs=_attrs("Solitary-wave propagation: the time-step runs (Fig. 1)", config_text),
+    )
+    ds.attrs.update({"amplitude_m": a, "depth_m": d, "dr_m": float(first["scene_dr"]),
+                     "profile_time_s": float(profile_time), "flume_toe_x_m": float(first["flume_toe_x"]),
+                     "flume_initial_crest_x_m": x0})
+    return ds

@@ -5,6 +5,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 import xarray as xr
 import yaml
@@ -35,7 +36,8 @@ def snakemake(*args, cwd=ROOT, timeout=900):
 
 
 def test_committed_config_plans_the_whole_study():
-    proc = snakemake("-n", "-j2", "--quiet", "rules")
+    # --forceall: the committed gathered results are up to date, so plain -n plans nothing
+    proc = snakemake("-n", "-j2", "--forceall", "--quiet", "rules")
     assert proc.returncode == 0, proc.stderr
     counts = dict(re.findall(r"^(\w+)\s+(\d+)$", proc.stdout + proc.stderr, re.M))
     config = yaml.safe_load((ROOT / "config.yaml").read_text())
@@ -90,6 +92,21 @@ def test_small_study_end_to_end(small_study, tmp_path):
         assert name in conv, name
     assert conv.sizes["dr"] == 3
     assert "order_from_mean_error" in conv.attrs
+    ts = xr.open_dataset(work / "results/timestep.nc", decode_times=False)
+    assert list(ts.dt.values) == [0.002, 0.004]
+    assert ts.attrs["profile_time_s"] == 0.06
+    for k in range(ts.sizes["dt"]):  # each completed run has its profile at profile_time
+        assert bool(ts.has_profile[k]) == (ts.status.values[k] == "completed")
+    done = ts.has_profile.values.astype(bool)
+    assert np.isfinite(ts.surface_elevation.values[done]).any()
+    assert np.isfinite(ts.fluid_x.values[done]).sum() > 100
+    # the figures command needs only the gathered files, which are all there
+    drawn = subprocess.run([sys.executable, "-m", "isph", "figures", "--results",
+                            str(work / "results"), "-o", str(tmp_path / "figures")],
+                           capture_output=True, text=True, timeout=120)
+    assert drawn.returncode == 0, drawn.stderr
+    assert sorted(f.name for f in (tmp_path / "figures").glob("*.png")) == [
+        "fig1.png", "fig2.png", "fig4.png", "fig6.png"]
     summary = (work / "results/summary.md").read_text()
     assert "| 21 |" in summary and "Order n of Eq. 23" in summary
     for fig in ("fig1", "fig2", "fig4", "fig6"):

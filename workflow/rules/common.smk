@@ -5,6 +5,7 @@ from pathlib import Path
 
 import yaml
 
+from isph.plots import FIGURE_SOURCES
 from isph.study import convergence_scene, runup_scene, timestep_scene
 
 
@@ -17,15 +18,52 @@ def _solver_hash():
 
 
 SOLVER = _solver_hash()
+
+
+def particles(raw_scene):
+    """Number of particles (fluid, wall, dummy) of a scene, counted on its flume without
+    running it: what a job's memory and runtime scale with."""
+    from isph import scene_from_dict
+    from isph.scenes import build_flume, fluid_lattice, solid_particles
+
+    scene = scene_from_dict(raw_scene)
+    flume = build_flume(scene)
+    return fluid_lattice(scene, flume)[0].size + solid_particles(flume)[0].size
+
+
+def mem_mb(raw_scene):
+    """Memory to request [MB]: 1 GB for Python, Numba and scipy, and 50 kB a particle (neighbour
+    lists, the PPE matrix and its solver), twice what a run needs; 39 000 particles get 3 GB."""
+    return int(1000 + 0.05 * particles(raw_scene))
+
+
+def runtime_min(raw_scene):
+    """Wall time to request [min]: 20 us per particle and step, twice the cost measured at
+    dr = 0.005 m (README, "Speed against accuracy"), and 10 min for start and output. With
+    dt: cfl the step count is unknown; it is taken as twice t_end / dt_max."""
+    dt = raw_scene["dt"]
+    if dt == "cfl":
+        dt = 0.5 * float(raw_scene.get("dt_max", 0.001))
+    steps = float(raw_scene["t_end"]) / float(dt)
+    return int(10 + 20e-6 * particles(raw_scene) * steps / 60)
+
+
+def code_hash(script):
+    """The solver hash and the rule's script: as a param, results go stale when either changes
+    (profiles/default leaves the script-mtime trigger out; see the README's "Redraw")."""
+    path = Path(workflow.basedir) / "workflow" / "scripts" / script
+    return hashlib.sha256(SOLVER.encode() + path.read_bytes()).hexdigest()[:16]
+
 DEFAULTS = config.get("scene_defaults") or {}
 CONFIG_TEXT = yaml.safe_dump(config, sort_keys=False)
 CASES = {f"{c['test']:02d}": c for c in config["runup"]["cases"]}
 SPACINGS = {f"{dr:g}": dr for dr in config["convergence"]["spacings"]}
 STEPS = {f"{dt:g}": dt for dt in config["timestep"]["steps"]}
-FIGURES = ["fig1", "fig2", "fig4", "fig6"]
+FIGURES = list(FIGURE_SOURCES)  # each figure and the gathered file it is drawn from
 
 
 wildcard_constraints:
     test=r"\d+",
     dr=r"[0-9.e-]+",
     dt=r"[0-9.e-]+",
+    fig=r"fig\d+",

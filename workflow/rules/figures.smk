@@ -1,16 +1,17 @@
-rule figures:
+# One job per figure, each reading only the gathered file it is drawn from (so a fresh clone
+# redraws any figure from the committed results; `python -m isph figures` does the same).
+rule figure:
     input:
-        runup="results/runup.nc",
-        convergence="results/convergence.nc",
-        timestep=expand("results/runs/timestep/dt{dt}.nc", dt=STEPS),
+        lambda w: f"results/{FIGURE_SOURCES[w.fig]}",
     output:
-        expand("results/figures/{fig}.{ext}", fig=FIGURES, ext=["png", "pdf"]),
+        png="results/figures/{fig}.png",
+        pdf="results/figures/{fig}.pdf",
     params:
-        profile_time=config["timestep"]["profile_time"],
+        code=code_hash("figures.py"),
     conda:
         "../envs/isph.yaml"
     log:
-        "results/logs/figures.log",
+        "results/logs/figures/{fig}.log",
     script:
         "../scripts/figures.py"
 
@@ -19,9 +20,11 @@ rule summary:
     input:
         runup="results/runup.nc",
         convergence="results/convergence.nc",
-        timestep=expand("results/runs/timestep/dt{dt}.nc", dt=STEPS),
+        timestep="results/timestep.nc",
     output:
         "results/summary.md",
+    params:
+        code=code_hash("summary.py"),
     conda:
         "../envs/isph.yaml"
     log:

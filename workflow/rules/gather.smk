@@ -6,6 +6,7 @@ rule gather_runup:
     params:
         cases=list(CASES.values()),
         config_text=CONFIG_TEXT,
+        code=code_hash("gather_runup.py"),
     conda:
         "../envs/isph.yaml"
     log:
@@ -22,9 +23,30 @@ rule gather_convergence:
     params:
         spacings=list(SPACINGS.values()),
         config_text=CONFIG_TEXT,
+        code=code_hash("gather_convergence.py"),
     conda:
         "../envs/isph.yaml"
     log:
         "results/logs/gather_convergence.log",
     script:
         "../scripts/gather_convergence.py"
+
+
+# What Fig. 1 and the summary need of the time-step runs (profiles at profile_time, crest
+# series, status), so that both are redrawn from committed files without the per-run files.
+rule gather_timestep:
+    input:
+        runs=expand("results/runs/timestep/dt{dt}.nc", dt=STEPS),
+    output:
+        "results/timestep.nc",
+    params:
+        steps=list(STEPS.values()),
+        profile_time=config["timestep"]["profile_time"],
+        config_text=CONFIG_TEXT,
+        code=code_hash("gather_timestep.py"),
+    conda:
+        "../envs/isph.yaml"
+    log:
+        "results/logs/gather_timestep.log",
+    script:
+        "../scripts/gather_timestep.py"

@@ -60,12 +60,11 @@ def convergence_table(cv):
     return "\n".join(rows)
 
 
-def timestep_table(paths):
+def timestep_table(ts):
     rows = ["| dt [s] | status | steps | why it stopped |", "| ---: | :---: | ---: | --- |"]
-    for p in paths:
-        with xr.open_dataset(p, decode_times=False) as ds:
-            rows.append(f"| {ds.attrs['scene_dt']:g} | {ds.attrs['status']} | {ds.attrs['n_steps']} | "
-                        f"{ds.attrs['status_reason']} |")
+    for k in range(ts.sizes["dt"]):
+        rows.append(f"| {float(ts.dt[k]):g} | {ts.status.values[k]} | {int(ts.n_steps[k])} | "
+                    f"{ts.status_reason.values[k]} |")
     return "\n".join(rows)
 
 
@@ -77,7 +76,8 @@ with open(sm.log[0], "w") as log:
         "### Run-up, Table 2 (R/d in parentheses: Hall & Watts is a 45 degree formula)",
         runup_table(ru), "### Fit of Eq. 25's form", fit_table(ru),
         "### Convergence with particle spacing (a/d = 0.3, d = 0.2 m)", convergence_table(cv),
-        "### Time step at dr = 0.01 m", timestep_table(sm.input.timestep),
+        "### Time step at dr = 0.01 m",
+        timestep_table(xr.open_dataset(sm.input.timestep, decode_times=False)),
         f"Made by isph {ru.attrs['isph_version']} at commit {ru.attrs['git_commit']}.",
     ])
     with open(sm.output[0], "w") as out:
