@@ -28,6 +28,8 @@ count as water.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -169,20 +171,220 @@ def runup_particle(face, x, z, kind, dr, h, depth):
     return float(fz[near][ok].max() - depth)
 
 
-def blow_up_check(x, z, u, w, p, kind, flume, speed_limit):
+# --- The gauge of issue 7: one measurement view per output time ------------------------------
+# Not yet called by the simulation (it still records `crest`, `runup` and `runup_particle`
+# above); see the module docstring, "The measurement view".
+
+@parallel
+def _phi_on_grid(px, pz, x, z, is_fluid, vol, h, xmin, zmin, size, ncx, ncz, cell_start, order):
+    """phi at the points (px, pz) [-] from a cell grid already built over (x, z)."""
+    out = np.empty(px.shape[0])
+    for k in prange(px.shape[0]):
+        out[k] = _phi_at(px[k], pz[k], x, z, is_fluid, vol, h, xmin, zmin, size, ncx, ncz,
+                         cell_start, order)
+    return out
+
+
+@parallel
+def _levels_on_grid(gx, z_hi, z_lo, step, x, z, is_fluid, vol, h, xmin, zmin, size, ncx, ncz,
+                    cell_start, order):
+    """Highest z [m] where phi crosses 1/2 at each gauge x (NaN where dry), stepping down from
+    z_hi by ``step`` and interpolating linearly; as :func:`_surface_levels` on a given grid."""
+    out = np.full(gx.shape[0], np.nan)
+    for k in prange(gx.shape[0]):
+        prev_z = z_hi
+        prev_phi = _phi_at(gx[k], prev_z, x, z, is_fluid, vol, h, xmin, zmin, size, ncx, ncz,
+                           cell_start, order)
+        zc = z_hi - step
+        while zc >= z_lo:
+            phi = _phi_at(gx[k], zc, x, z, is_fluid, vol, h, xmin, zmin, size, ncx, ncz,
+                          cell_start, order)
+            if phi >= 0.5:
+                out[k] = zc + (phi - 0.5) / (phi - prev_phi) * (prev_z - zc) if phi > prev_phi else zc
+                break
+            prev_z = zc
+            prev_phi = phi
+            zc -= step
+    return out
+
+
+@parallel
+def _fluid_neighbours_on_grid(idx, x, z, is_fluid, radius, xmin, zmin, size, ncx, ncz,
+                              cell_start, order):
+    """Number of other fluid particles within ``radius`` [m] of each particle ``idx``."""
+    out = np.zeros(idx.shape[0], dtype=np.int64)
+    r2 = radius * radius
+    for k in prange(idx.shape[0]):
+        i = idx[k]
+        cx = int((x[i] - xmin) / size)
+        cz = int((z[i] - zmin) / size)
+        count = 0
+        for bz in range(max(cz - 1, 0), min(cz + 2, ncz)):
+            for bx in range(max(cx - 1, 0), min(cx + 2, ncx)):
+                c = bx + ncx * bz
+                for s in range(cell_start[c], cell_start[c + 1]):
+                    j = order[s]
+                    if j != i and is_fluid[j] and (x[i] - x[j]) ** 2 + (z[i] - z[j]) ** 2 < r2:
+                        count += 1
+        out[k] = count
+    return out
+
+
+@dataclass(frozen=True)
+class GaugeLayout:
+    """Where the gauges of one flume sample, fixed for a run (see the module docstring).
+
+    ``face`` is (origin, unit tangent up the face, unit normal into the fluid, length) from
+    :meth:`isph.scenes.Flume.runup_face`, or None for a flat flume; ``s`` the stations along the
+    face [m] and ``n_lines`` the offsets of the lines parallel to it [m]; ``edge_lines`` and
+    ``level_lines`` pick the lines of the contact-line part (0 <= n <= h) and of the
+    water-level part (2h + dr/2 <= n <= 2h + 3 dr/2) of the run-up gauge."""
+    dr: float
+    h: float
+    depth: float
+    crest_gauges: np.ndarray
+    face: tuple | None
+    s: np.ndarray
+    n_lines: np.ndarray
+    edge_lines: np.ndarray
+    level_lines: np.ndarray
+    px: np.ndarray   # sample points, s varying slowest: shape (len(s) * len(n_lines),)
+    pz: np.ndarray
+
+
+def gauge_layout(flume, h) -> GaugeLayout:
+    """The gauges of a flume for smoothing length ``h`` [m]: crest gauges every dr/2 over the
+    flat part (0 < x < toe), and the run-up gauge's sample grid on the structure face, every
+    dr/4 up the face on lines every dr/4 from the face out to 2h + 3 dr/2."""
+    dr, depth = flume.dr, flume.depth
+    crest_gauges = np.arange(0.5 * dr, flume.x_toe - 0.25 * dr, 0.5 * dr)
+    face = flume.runup_face()
+    step = 0.25 * dr
+    n_lines = np.arange(0.0, 2.0 * h + 1.5 * dr + 1e-9 * dr, step)
+    edge_lines = np.flatnonzero(n_lines <= h + 1e-9 * dr)
+    level_lines = np.flatnonzero(n_lines >= 2.0 * h + 0.5 * dr - 1e-9 * dr)
+    if face is None:
+        empty = np.empty(0)
+        return GaugeLayout(dr, h, depth, crest_gauges, None, empty, n_lines, edge_lines,
+                           level_lines, empty, empty)
+    origin, t, n, length = face
+    s = np.arange(0.0, length, step)
+    ss, nn = np.meshgrid(s, n_lines, indexing="ij")
+    px = (origin[0] + ss * t[0] + nn * n[0]).ravel()
+    pz = (origin[1] + ss * t[1] + nn * n[1]).ravel()
+    return GaugeLayout(dr, h, depth, crest_gauges, face, s, n_lines, edge_lines, level_lines,
+                       px, pz)
+
+
+class Measurement(NamedTuple):
+    """What the gauges read at one output time [m]; run-ups are NaN for a flat flume."""
+    crest_elevation: float
+    crest_x: float
+    runup: float
+    runup_particle: float
+
+
+def _crossing(s, phi, k):
+    """s [m] where phi crosses 1/2 between the wet sample k and the next (dry) one."""
+    if k + 1 >= s.size:
+        return float(s[k])
+    return float(s[k] + (phi[k] - 0.5) / (phi[k] - phi[k + 1]) * (s[k + 1] - s[k]))
+
+
+def runup_from_grid(layout: GaugeLayout, phi) -> float:
+    """Run-up above still water [m] from phi sampled on the layout's grid, shape
+    (len(s), len(n_lines)); the rule is in the module docstring."""
+    _origin, t, n, _length = layout.face
+    s = layout.s
+    wet = phi >= 0.5
+    column_wet = wet.any(axis=1)
+    if not column_wet[0]:
+        return -layout.depth  # the toe is dry
+    dry_columns = np.flatnonzero(~column_wet)
+    last = dry_columns[0] - 1 if dry_columns.size else s.size - 1
+    best = -math.inf
+    for j in layout.edge_lines:      # contact line: up the face, projected onto it
+        k = np.flatnonzero(wet[:last + 1, j])
+        if k.size:
+            best = max(best, _crossing(s, phi[:, j], int(k[-1])) * t[1])
+    for j in layout.level_lines:     # water level next to the face: its own elevation
+        if not wet[0, j]:
+            continue
+        dry = np.flatnonzero(~wet[:, j])
+        k = int(dry[0]) - 1 if dry.size else s.size - 1
+        best = max(best, _crossing(s, phi[:, j], k) * t[1] + layout.n_lines[j] * n[1])
+    return float(best - layout.depth)
+
+
+def _crest_of(gauge_x, eta):
+    """(highest level [m], its x [m]) over gauges reading eta, the position refined by a
+    parabola through the highest gauge and its two neighbours."""
+    if not np.any(np.isfinite(eta)):
+        return math.nan, math.nan
+    k = int(np.nanargmax(eta))
+    xc = float(gauge_x[k])
+    if 0 < k < len(gauge_x) - 1 and np.all(np.isfinite(eta[k - 1:k + 2])):
+        e0, e1, e2 = eta[k - 1], eta[k], eta[k + 1]
+        den = e0 - 2 * e1 + e2
+        if den < 0:
+            xc += 0.5 * (e0 - e2) / den * (gauge_x[k + 1] - gauge_x[k])
+    return float(eta[k]), xc
+
+
+def measure(x, z, kind, layout: GaugeLayout) -> Measurement:
+    """Crest, run-up and highest-particle run-up [m] of one state (positions x, z [m], kinds),
+    all from one cell grid; the rules are in the module docstring."""
+    dr, h, depth = layout.dr, layout.h, layout.depth
+    is_fluid = kind == FLUID
+    size = 2.0 * h
+    xmin, zmin, ncx, ncz, cell_start, order = build_cells(x, z, size)
+    grid = (xmin, zmin, size, ncx, ncz, cell_start, order)
+    vol = dr * dr
+    z_hi = float(z[is_fluid].max()) + 2.0 * h
+    eta = _levels_on_grid(layout.crest_gauges, z_hi, 0.0, dr / 8.0, x, z, is_fluid, vol, h,
+                          *grid) - depth
+    crest_elevation, crest_x = _crest_of(layout.crest_gauges, eta)
+    if layout.face is None:
+        return Measurement(crest_elevation, crest_x, math.nan, math.nan)
+    phi = _phi_on_grid(layout.px, layout.pz, x, z, is_fluid, vol, h, *grid)
+    runup_level = runup_from_grid(layout, phi.reshape(layout.s.size, layout.n_lines.size))
+    # highest-particle run-up: fluid within 2 dr of the face, not a lone drop
+    origin, t, n, _length = layout.face
+    rel_x, rel_z = x - origin[0], z - origin[1]
+    normal = rel_x * n[0] + rel_z * n[1]
+    along = rel_x * t[0] + rel_z * t[1]
+    near = np.flatnonzero(is_fluid & (normal >= 0.0) & (normal <= 2.0 * dr) & (along >= 0.0))
+    runup_top = math.nan
+    if near.size:
+        counts = _fluid_neighbours_on_grid(near, x, z, is_fluid, 2.0 * h, *grid)
+        ok = near[counts >= 2]
+        if ok.size:
+            runup_top = float(z[ok].max() + 0.5 * dr - depth)
+    return Measurement(crest_elevation, crest_x, runup_level, runup_top)
+
+
+def blow_up_check(x, z, u, w, p, kind, flume, speed_limit, rho=None):
     """Name of the first failed check and why, or None when the state is sound.
 
-    Checks, in order: every position, velocity and pressure finite; no fluid particle behind
-    a wall line (more than dr/2 inside a solid face), above twice the height of the flume or
-    beyond its ends; no fluid speed above ``speed_limit`` [m/s]."""
-    for name, arr in (("x", x), ("z", z), ("u", u), ("w", w), ("p", p)):
+    Checks, in order: every position, velocity, pressure and (when given) density finite
+    (NaN or infinity); no fluid particle behind a wall line (more than dr/2 inside a solid
+    face), below the bed, above twice the height of the flume or beyond its ends; no fluid
+    speed above ``speed_limit`` [m/s]."""
+    arrays = (("x", x), ("z", z), ("u", u), ("w", w), ("p", p))
+    if rho is not None:
+        arrays += (("rho", rho),)
+    for name, arr in arrays:
         bad = ~np.isfinite(arr)
         if bad.any():
-            return "non-finite values", f"{int(bad.sum())} particles have non-finite {name}"
+            k = int(np.flatnonzero(bad)[0])
+            kinds = "NaN" if np.isnan(arr[bad]).any() else "infinite"
+            return ("non-finite values", f"{int(bad.sum())} particles have non-finite {name} "
+                    f"({kinds}), e.g. particle {k}")
     fluid = kind == FLUID
     fx, fz = x[fluid], z[fluid]
     sd = flume.signed_distance(fx, fz)
-    out = (sd < -0.5 * flume.dr) | (fz > 2.0 * flume.z_top) | (fx > flume.x_end + flume.dr)
+    out = ((sd < -0.5 * flume.dr) | (fz > 2.0 * flume.z_top) | (fx > flume.x_end + flume.dr)
+           | (fx < -flume.dr) | (fz < -flume.dr))
     if out.any():
         k = int(np.flatnonzero(out)[0])
         return ("particle left the flume",

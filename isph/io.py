@@ -150,9 +150,46 @@ def build_dataset(scene, flume, state, rec) -> xr.Dataset:
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
+class OutputError(OSError):
+    """An output file that cannot be written (before a run: a bad path; after it: the write
+    failed, e.g. a full disk, and the previous file under that name is untouched)."""
+
+
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def check_output_path(path) -> Path:
+    """Refuse, before any computation, an output path that cannot be written: a directory,
+    a folder that is missing and cannot be created, or one without write permission. Creates
+    the folder when missing; raises :class:`OutputError` naming the path."""
+    path = Path(path)
+    if path.is_dir():
+        raise OutputError(f"output {path} is a directory; give a file name such as {path / 'run.nc'}")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as err:
+        raise OutputError(f"output {path}: its folder {path.parent} cannot be created "
+                          f"({err.strerror or err})") from None
+    try:  # a real probe: os.access does not know read-only mounts, ACLs or quotas
+        fd, probe = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".probe", dir=path.parent)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as err:
+        raise OutputError(f"output {path}: cannot write in {path.parent} "
+                          f"({err.strerror or err})") from None
+    if path.exists() and not os.access(path, os.W_OK) and os.geteuid() != 0:
+        raise OutputError(f"output {path} exists and is not writable")
+    return path
+
+
 def write_netcdf(ds: xr.Dataset, path) -> Path:
     """Write ``ds`` to ``path`` through a temporary file in the same folder and an atomic
-    rename, so an interrupted write never leaves a truncated file under the final name."""
+    rename, so an interrupted write never leaves a truncated file under the final name. The
+    file gets the permissions the umask gives a new file (0644 under umask 022). A write that
+    fails (a full disk) raises :class:`OutputError` and leaves any previous file intact."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     encoding = {name: {"_FillValue": None} for name in list(ds.coords) + list(ds.data_vars)
@@ -160,8 +197,16 @@ def write_netcdf(ds: xr.Dataset, path) -> Path:
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
     os.close(fd)
     try:
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; a plain open() would not
         ds.to_netcdf(tmp, format="NETCDF4", engine="netcdf4", encoding=encoding)
         os.replace(tmp, path)
+    except OSError as err:
+        Path(tmp).unlink(missing_ok=True)
+        before = ("the previous file there is intact" if path.exists()
+                  else "no file was written under that name")
+        failure = OutputError(f"could not write {path}: {err.strerror or err}; {before}")
+        failure.errno = err.errno
+        raise failure from err
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise

@@ -7,6 +7,7 @@ of the documentation printed by ``python -m isph keys`` and copied into the READ
 from __future__ import annotations
 
 import math
+import reprlib
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
@@ -16,7 +17,7 @@ from .theory import SOLITARY_LIMIT
 
 STRUCTURES = ("1:1", "2:1", "4:1", "8:1", "vertical", "none")
 VELOCITY_PROFILES = ("paper", "steady")
-PPE_SOLVERS = ("bicgstab", "direct")
+PPE_SOLVERS = ("amg", "jacobi", "direct")
 SURFACE_GRADIENTS = ("doubled", "corrected")
 
 
@@ -46,6 +47,9 @@ KEYS = {
     "cfl": ("-", "0 < cfl <= 1", 0.1, "Courant number C of Eq. 20 (dt = C dr / u_max), with dt: cfl"),
     "dt_max": ("s", "0 < dt_max <= 0.1", 0.001, "largest step with dt: cfl"),
     "snapshots": ("s", "each 0 <= t <= t_end", [], "times at which every particle's state is written"),
+    "snapshot_interval": ("s", "0 (none) | 0 < snapshot_interval <= t_end", 0.0,
+                          "also write every particle's state at 0, interval, 2 interval, ... <= t_end "
+                          "(for animations)"),
     "output_interval": ("s", "0 < output_interval <= t_end", 0.01,
                         "interval of the time series (crest, run-up)"),
     "beta": ("-", "0.8 < beta < 0.99", 0.97, "free-surface parameter of Eq. 19"),
@@ -58,8 +62,9 @@ KEYS = {
                               "kernel-corrected gradient (not the paper's)"),
     "density_relaxation": ("-", "0 <= density_relaxation <= 1", 0.0,
                            "alpha of the PPE density-error relaxation (0: the paper's source)"),
-    "ppe.solver": ("-", " | ".join(PPE_SOLVERS), "bicgstab",
-                   "PPE solver: Jacobi-preconditioned BiCGSTAB, or SuperLU (direct)"),
+    "ppe.solver": ("-", " | ".join(PPE_SOLVERS), "amg",
+                   "PPE solver: BiCGSTAB with an algebraic-multigrid V-cycle (amg) or a Jacobi "
+                   "preconditioner (jacobi), or SuperLU (direct)"),
     "ppe.rtol": ("-", "0 < rtol <= 1e-3", 1.0e-8, "relative residual at which the PPE solve stops"),
     "ppe.max_iter": ("-", "1 <= max_iter <= 100000", 2000, "iteration limit of the PPE solve"),
     "name": ("-", "any text", "", "a label carried into the output"),
@@ -82,6 +87,7 @@ class Scene:
     cfl: float = 0.1
     dt_max: float = 0.001
     snapshots: tuple = field(default_factory=tuple)
+    snapshot_interval: float = 0.0
     output_interval: float = 0.01
     beta: float = 0.97
     h_over_dr: float = 1.2
@@ -90,7 +96,7 @@ class Scene:
     gravity: float = 9.81
     free_surface_gradient: str = "doubled"
     density_relaxation: float = 0.0
-    ppe_solver: str = "bicgstab"
+    ppe_solver: str = "amg"
     ppe_rtol: float = 1.0e-8
     ppe_max_iter: int = 2000
     name: str = ""
@@ -107,17 +113,43 @@ class Scene:
                                  "h_over_dr", "viscosity", "density", "gravity",
                                  "free_surface_gradient", "density_relaxation", "name")}
         out["snapshots"] = list(d["snapshots"])
+        out["snapshot_interval"] = d["snapshot_interval"]
         out["wave"] = {"amplitude": d["amplitude"], "velocity": d["velocity"], "crest_x": d["crest_x"]}
         out["ppe"] = {"solver": d["ppe_solver"], "rtol": d["ppe_rtol"], "max_iter": d["ppe_max_iter"]}
         return out
 
 
+# values are shown short and on one line, whatever a file holds (huge lists, deep nesting,
+# aliases that expand to exponentially large structures)
+_SHORT = reprlib.Repr()
+_SHORT.maxlevel, _SHORT.maxlist, _SHORT.maxdict, _SHORT.maxtuple, _SHORT.maxset = 2, 4, 3, 4, 4
+_SHORT.maxstring, _SHORT.maxlong, _SHORT.maxother = 40, 30, 40
+
+
+def _short(value) -> str:
+    return _SHORT.repr(value)
+
+
+def _key_name(key) -> str:
+    text = str(key).replace("\n", " ")
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
 def _fail(key, value, allowed):
-    raise SceneError(f"scene key '{key}' = {value!r} is not allowed: {allowed}")
+    raise SceneError(f"scene key '{_key_name(key)}' = {_short(value)} is not allowed: {allowed}")
+
+
+def _is_finite_number(value) -> bool:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return False
+    try:
+        return math.isfinite(value)
+    except OverflowError:  # an integer too large for a float
+        return False
 
 
 def _number(key, value, allowed, lo=-math.inf, hi=math.inf, lo_open=False, hi_open=False):
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+    if not _is_finite_number(value):
         _fail(key, value, f"a number, {allowed}")
     ok_lo = value > lo if lo_open else value >= lo
     ok_hi = value < hi if hi_open else value <= hi
@@ -144,7 +176,7 @@ def _section(raw, name, allowed_keys):
         return {}
     if not isinstance(sec, dict):
         _fail(name, sec, "a mapping with keys " + ", ".join(allowed_keys))
-    unknown = sorted(set(sec) - set(allowed_keys))
+    unknown = sorted(set(sec) - set(allowed_keys), key=str)
     if unknown:
         _fail(f"{name}.{unknown[0]}", sec[unknown[0]],
               f"unknown key; '{name}' takes " + ", ".join(allowed_keys))
@@ -154,9 +186,10 @@ def _section(raw, name, allowed_keys):
 def scene_from_dict(raw: dict) -> Scene:
     """Validate a scene given as a (nested) mapping and return a :class:`Scene`."""
     if not isinstance(raw, dict):
-        raise SceneError(f"a scene must be a mapping of keys, got {type(raw).__name__}")
+        raise SceneError(f"a scene must be a mapping of keys (dr, depth, structure, t_end, dt, ...), "
+                         f"got {type(raw).__name__}")
     top_keys = {k.split(".")[0] for k in KEYS}
-    unknown = sorted(set(raw) - top_keys)
+    unknown = sorted(set(raw) - top_keys, key=str)
     if unknown:
         _fail(unknown[0], raw[unknown[0]], "unknown key; allowed keys are " + ", ".join(sorted(top_keys)))
     for key, (_u, allowed, default, _d) in KEYS.items():
@@ -194,8 +227,17 @@ def scene_from_dict(raw: dict) -> Scene:
         _fail("snapshots", snaps, "a list of times in s")
     snapshots = tuple(sorted(_number("snapshots", s, f"each snapshot time within 0 <= t <= t_end = {t_end:g}",
                                      lo=0, hi=t_end) for s in snaps))
+    snapshot_interval = _number("snapshot_interval", raw.get("snapshot_interval", 0.0),
+                                f"0 (none) or 0 < snapshot_interval <= t_end = {t_end:g}", lo=0,
+                                hi=t_end)
+    if 0 < snapshot_interval and t_end / snapshot_interval > 100000:
+        _fail("snapshot_interval", snapshot_interval,
+              f"at most 100000 snapshots, snapshot_interval >= t_end / 100000 = {t_end / 1e5:g}")
     output_interval = _number("output_interval", raw.get("output_interval", 0.01),
                               f"0 < output_interval <= t_end = {t_end:g}", lo=0, hi=t_end, lo_open=True)
+    if t_end / output_interval > 1e6:
+        _fail("output_interval", output_interval,
+              f"at most 1e6 outputs, output_interval >= t_end / 1e6 = {t_end / 1e6:g}")
     beta = _number("beta", raw.get("beta", 0.97), KEYS["beta"][1], lo=0.8, hi=0.99, lo_open=True, hi_open=True)
     h_over_dr = _number("h_over_dr", raw.get("h_over_dr", 1.2), KEYS["h_over_dr"][1], lo=1, hi=2)
     viscosity = _number("viscosity", raw.get("viscosity", 1e-6), KEYS["viscosity"][1], lo=0, hi=0.01)
@@ -206,7 +248,7 @@ def scene_from_dict(raw: dict) -> Scene:
     relaxation = _number("density_relaxation", raw.get("density_relaxation", 0.0),
                          KEYS["density_relaxation"][1], lo=0, hi=1)
     ppe = _section(raw, "ppe", ("solver", "rtol", "max_iter"))
-    solver = _choice("ppe.solver", ppe.get("solver", "bicgstab"), PPE_SOLVERS)
+    solver = _choice("ppe.solver", ppe.get("solver", "amg"), PPE_SOLVERS)
     rtol = _number("ppe.rtol", ppe.get("rtol", 1e-8), KEYS["ppe.rtol"][1], lo=0, hi=1e-3, lo_open=True)
     max_iter = ppe.get("max_iter", 2000)
     if isinstance(max_iter, bool) or not isinstance(max_iter, int) or not 1 <= max_iter <= 100000:
@@ -217,6 +259,7 @@ def scene_from_dict(raw: dict) -> Scene:
     return Scene(dr=dr, depth=depth, structure=structure, t_end=t_end, dt=dt, amplitude=amplitude,
                  velocity=velocity, crest_x=crest_x, structure_height=structure_height,
                  flume_length=flume_length, cfl=cfl, dt_max=dt_max, snapshots=snapshots,
+                 snapshot_interval=snapshot_interval,
                  output_interval=output_interval, beta=beta, h_over_dr=h_over_dr,
                  viscosity=viscosity, density=density, gravity=gravity,
                  free_surface_gradient=surface_gradient, density_relaxation=relaxation,
@@ -226,11 +269,23 @@ def scene_from_dict(raw: dict) -> Scene:
 
 def load_scene(path) -> Scene:
     """Read and validate a YAML scene file."""
-    text = Path(path).read_text()
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except UnicodeDecodeError as err:
+        raise SceneError(f"not a text (UTF-8) file, so not a scene: byte {err.start} is "
+                         f"{err.object[err.start:err.start + 1]!r}") from None
     try:
         raw = yaml.safe_load(text)
     except yaml.YAMLError as err:
-        raise SceneError(f"{path}: not valid YAML: {err}") from None
+        # one line: the problem and where (also for tags such as !!python/object, which the
+        # safe loader refuses to construct)
+        where = getattr(err, "problem_mark", None)
+        what = getattr(err, "problem", None) or str(err).splitlines()[0]
+        at = f" at line {where.line + 1}, column {where.column + 1}" if where is not None else ""
+        raise SceneError(f"not valid YAML{at}: {_key_name(what) if len(str(what)) > 200 else what}"
+                         ) from None
+    except RecursionError:
+        raise SceneError("not a scene: nested too deeply to read") from None
     return scene_from_dict(raw if raw is not None else {})
 
 

@@ -4,21 +4,27 @@ The scheme itself is :func:`isph.step.advance`; this module owns the loop around
 """
 from __future__ import annotations
 
+import hashlib
+import json
 import math
+import os
+import pickle
 import sys
+import tempfile
 import time
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
-from . import diagnostics, theory
+from . import __version__, diagnostics, theory
 from ._jit import set_threads
 from .io import build_dataset
 from .operators import FLUID, density_summation
 from .neighbours import neighbour_list
 from .kernels import SUPPORT
 from .parameters import Scene, scene_from_dict
-from .scenes import Flume, Particles, build_particles
+from .scenes import Flume, Particles, build_flume, build_particles
 from .step import Constants, Workspace, advance, reference_density
 
 
@@ -108,94 +114,302 @@ def _snapshot(rec: Record, t, state):
         rec.snapshots[k].append(np.array(getattr(state, k), dtype=np.float64))
 
 
-def simulate(scene: Scene, progress: Progress | None = None):
+def output_times(scene: Scene) -> np.ndarray:
+    """Nominal times of the time series: 0, output_interval, ... up to t_end [s]."""
+    out = np.arange(0.0, scene.t_end + 0.5 * scene.output_interval, scene.output_interval)
+    return out[out <= scene.t_end + 1e-9]
+
+
+def output_times_count(scene: Scene) -> int:
+    """How many outputs :func:`output_times` gives, without making them."""
+    return int(math.floor(scene.t_end / scene.output_interval + 1e-9)) + 1
+
+
+def snapshot_count(scene: Scene) -> int:
+    """At most how many snapshots :func:`snapshot_times` gives, without making them."""
+    n = len(scene.snapshots)
+    if scene.snapshot_interval > 0:
+        n += int(math.floor(scene.t_end / scene.snapshot_interval + 1e-9)) + 1
+    return n
+
+
+def snapshot_times(scene: Scene) -> list:
+    """Requested snapshot times [s]: the ``snapshots`` list and, with ``snapshot_interval``,
+    0, interval, 2 interval, ... up to t_end; times closer than 1e-9 s count once."""
+    times = list(scene.snapshots)
+    if scene.snapshot_interval > 0:
+        k = np.arange(0, int(math.floor(scene.t_end / scene.snapshot_interval + 1e-9)) + 1)
+        times += [float(v) for v in k * scene.snapshot_interval]
+    out = []
+    for v in sorted(times):
+        if not out or v - out[-1] > 1e-9:
+            out.append(v)
+    return out
+
+
+class Simulation:
+    """A run in progress: the model (particles, constants, the step's workspace) and the
+    loop's clock (t, step count, next output, snapshots still to take). This is what a
+    checkpoint stores; the flume, gauges and schedules are rebuilt from the scene."""
+
+    def __init__(self, scene: Scene, state: Particles, rec: Record, work: Workspace, t=0.0, n=0,
+                 next_out=1, snaps=None, wall_before=0.0):
+        self.scene, self.state, self.rec, self.work = scene, state, rec, work
+        self.t, self.n, self.next_out = t, n, next_out
+        self.snaps = list(snapshot_times(scene) if snaps is None else snaps)
+        self.wall_before = wall_before  # wall time spent before a restart [s]
+        self.flume = build_flume(scene)
+        self.c = constants_for(scene, state.mass)
+        self.gauges = crest_gauges(self.flume)
+        self.face = self.flume.runup_face()
+        self.out_times = output_times(scene)
+        self.speed_limit = 10.0 * theory.celerity(scene.amplitude, scene.depth, scene.gravity)
+
+    @classmethod
+    def start(cls, scene: Scene) -> "Simulation":
+        """The state at t = 0, with the outputs and snapshots due at t = 0 taken."""
+        state, _flume = build_particles(scene)
+        sim = cls(scene, state, Record(), Workspace())
+        start, index = neighbour_list(state.x, state.z, SUPPORT * sim.c.h)
+        state.rho = density_summation(state.x, state.z, start, index, sim.c.mass, sim.c.h)
+        _measure(sim.rec, 0.0, state, sim.flume, scene, sim.gauges, sim.face)
+        while sim.snaps and sim.snaps[0] <= 0.0:
+            _snapshot(sim.rec, sim.snaps.pop(0), state)
+        sim.rec.status = "completed"
+        return sim
+
+    # -- checkpoints: a writer of this object, and the reader that restarts from it --
+    def to_restart(self, wall_now: float) -> dict:
+        return {"format": RESTART_FORMAT, "isph_version": __version__,
+                "scene": self.scene.to_dict(), "scene_hash": scene_hash(self.scene),
+                "state": self.state, "record": self.rec, "work": self.work,
+                "t": self.t, "n": self.n, "next_out": self.next_out, "snaps": list(self.snaps),
+                "wall_time_s": self.wall_before + wall_now}
+
+    @classmethod
+    def from_restart(cls, scene: Scene, payload: dict) -> "Simulation":
+        return cls(scene, payload["state"], payload["record"], payload["work"], t=payload["t"],
+                   n=payload["n"], next_out=payload["next_out"], snaps=payload["snaps"],
+                   wall_before=payload["wall_time_s"])
+
+
+RESTART_FORMAT = 1
+
+
+class RestartError(ValueError):
+    """A restart file that does not belong to this scene (or isph version), or is unreadable."""
+
+
+def scene_hash(scene: Scene) -> str:
+    """SHA-256 of the scene (as a nested dict) and the isph version: a restart is only valid
+    for the scene and code version that wrote it."""
+    text = json.dumps(scene.to_dict(), sort_keys=True, default=str) + "|isph " + __version__
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def restart_path(output) -> Path:
+    """Where the restart file of an output lives: next to it, ``OUT.nc.restart``."""
+    output = Path(output)
+    return output.with_name(output.name + ".restart")
+
+
+def read_restart(path, scene: Scene) -> dict | None:
+    """The payload of the restart file ``path`` for ``scene``; None when there is none.
+    Raises RestartError when it cannot be read or was written for another scene or version."""
+    path = Path(path)
+    if not path.exists():
+        return None
+    try:
+        with open(path, "rb") as fh:
+            payload = pickle.load(fh)
+    except Exception as err:  # a foreign or damaged file: say so, never a traceback
+        raise RestartError(f"restart file {path} cannot be read ({type(err).__name__}: {err}); "
+                           "remove it to run from the start") from None
+    if not isinstance(payload, dict) or payload.get("format") != RESTART_FORMAT:
+        raise RestartError(f"restart file {path} is not an isph restart of format "
+                           f"{RESTART_FORMAT}; remove it to run from the start")
+    if payload.get("scene_hash") != scene_hash(scene):
+        what = ("another isph version (" + str(payload.get("isph_version")) + ", this is "
+                + __version__ + ")") if payload.get("scene") == scene.to_dict() else "another scene"
+        raise RestartError(f"restart file {path} was written for {what}; remove it to run this "
+                           "scene from the start, or resume with the scene that wrote it")
+    return payload
+
+
+class Checkpoint:
+    """Side work on a wall-clock schedule: every ``every`` s of wall time, write the run's
+    restart file atomically (a temporary file in the same folder, then ``os.replace``), so a
+    kill at any moment leaves either the previous restart or the new one, never half of one."""
+
+    def __init__(self, path, every: float):
+        self.path, self.every = Path(path), float(every)
+        self.last = time.perf_counter()
+        self.written = 0
+
+    def __call__(self, sim: Simulation, wall_now: float):
+        now = time.perf_counter()
+        if now - self.last < self.every:
+            return
+        self.write(sim, wall_now)
+        self.last = time.perf_counter()
+
+    def write(self, sim: Simulation, wall_now: float):
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{self.path.name}.", suffix=".part",
+                                   dir=self.path.parent)
+        try:
+            with os.fdopen(fd, "wb") as fh:
+                pickle.dump(sim.to_restart(wall_now), fh, protocol=pickle.HIGHEST_PROTOCOL)
+                fh.flush()
+                os.fsync(fh.fileno())
+            os.replace(tmp, self.path)
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise
+        self.written += 1
+
+    def remove(self):
+        """Delete the restart file: called once the final output is written."""
+        self.path.unlink(missing_ok=True)
+
+
+class Outputs:
+    """The time series on the schedule "every output_interval" (at the nominal times)."""
+
+    def __call__(self, sim: Simulation, dt: float):
+        while sim.next_out < len(sim.out_times) and sim.t >= sim.out_times[sim.next_out] - 0.5 * dt:
+            _measure(sim.rec, float(sim.out_times[sim.next_out]), sim.state, sim.flume, sim.scene,
+                     sim.gauges, sim.face)
+            sim.next_out += 1
+
+
+class Snapshots:
+    """Every particle's state on the schedule "at these times" (labelled with the requested
+    time)."""
+
+    def __call__(self, sim: Simulation, dt: float):
+        while sim.snaps and sim.t >= sim.snaps[0] - 0.5 * dt:
+            _snapshot(sim.rec, sim.snaps.pop(0), sim.state)
+
+
+def step_check(sim: Simulation, report) -> tuple | None:
+    """The checks run after every step: PPE convergence, then the blow-up checks of
+    :func:`isph.diagnostics.blow_up_check`. (name, why) of the first that fails, or None."""
+    if not report.ppe_converged:
+        return ("PPE not converging",
+                f"relative residual {report.ppe_residual:.3g} after {report.ppe_iterations} "
+                f"iterations (tolerance {sim.scene.ppe_rtol:g})")
+    s = sim.state
+    return diagnostics.blow_up_check(s.x, s.z, s.u, s.w, s.p, s.kind, sim.flume, sim.speed_limit,
+                                     rho=s.rho)
+
+
+def simulate(scene: Scene, progress: Progress | None = None, checkpoint: Checkpoint | None = None,
+             restart: dict | None = None):
     """Run a validated scene to t_end or until a check fails.
 
     Returns (Record, Particles, Flume). A failed check sets ``status = "diverged"`` and a
     ``status_reason`` naming the step, time, check and why; what was measured up to then is
-    kept, and the state that failed is added as a last snapshot.
+    kept, and the state that failed is added as a last snapshot. With ``checkpoint``, a
+    restart file is written on its wall-clock schedule; ``restart`` (a payload of
+    :func:`read_restart`) continues a run from where its checkpoint left it, with the same
+    result as a run that was never stopped.
     """
     wall0 = time.perf_counter()
-    state, flume = build_particles(scene)
-    c = constants_for(scene, state.mass)
-    start, index = neighbour_list(state.x, state.z, SUPPORT * c.h)
-    state.rho = density_summation(state.x, state.z, start, index, c.mass, c.h)
-    gauges = crest_gauges(flume)
-    face = flume.runup_face()
-    speed_limit = 10.0 * theory.celerity(scene.amplitude, scene.depth, scene.gravity)
-    rec = Record()
-    out_times = np.arange(0.0, scene.t_end + 0.5 * scene.output_interval, scene.output_interval)
-    out_times = out_times[out_times <= scene.t_end + 1e-9]
-    snaps = list(scene.snapshots)
-    t, n = 0.0, 0
-    next_out = 1
-    _measure(rec, t, state, flume, scene, gauges, face)
-    while snaps and snaps[0] <= 0.0:
-        _snapshot(rec, t, state)
-        snaps.pop(0)
-    rec.status = "completed"
-    work = Workspace()  # solver memory carried from step to step (part of a checkpoint)
-    while t < scene.t_end - 1e-9:
-        dt = min(time_step(scene, state), scene.t_end - t)
-        report = advance(state, c, dt, flume, work)
-        t += dt
-        n += 1
-        rec.step_time.append(t)
+    sim = Simulation.start(scene) if restart is None else Simulation.from_restart(scene, restart)
+    rec = sim.rec
+    side_work = [Outputs(), Snapshots()]  # called after every step, in this order
+    while sim.t < scene.t_end - 1e-9:
+        dt = min(time_step(scene, sim.state), scene.t_end - sim.t)
+        report = advance(sim.state, sim.c, dt, sim.flume, sim.work)
+        sim.t += dt
+        sim.n += 1
+        rec.step_time.append(sim.t)
         rec.dt.append(dt)
         rec.ppe_iterations.append(report.ppe_iterations)
         rec.ppe_residual.append(report.ppe_residual)
         rec.n_free_surface.append(report.n_free_surface)
         rec.n_kept_inside.append(report.n_kept_inside)
-        failed = None
-        if not report.ppe_converged:
-            failed = ("PPE not converging",
-                      f"relative residual {report.ppe_residual:.3g} after {report.ppe_iterations} "
-                      f"iterations (tolerance {scene.ppe_rtol:g})")
-        if failed is None:
-            failed = diagnostics.blow_up_check(state.x, state.z, state.u, state.w, state.p,
-                                               state.kind, flume, speed_limit)
+        failed = step_check(sim, report)
         if failed is not None:
             rec.status = "diverged"
-            rec.status_reason = f"step {n}, t = {t:.6g} s, check '{failed[0]}': {failed[1]}"
-            _snapshot(rec, t, state)  # the state that failed the check, for diagnosis
+            rec.status_reason = f"step {sim.n}, t = {sim.t:.6g} s, check '{failed[0]}': {failed[1]}"
+            _snapshot(rec, sim.t, sim.state)  # the state that failed the check, for diagnosis
             break
-        while next_out < len(out_times) and t >= out_times[next_out] - 0.5 * dt:
-            _measure(rec, t, state, flume, scene, gauges, face)
-            next_out += 1
-        while snaps and t >= snaps[0] - 0.5 * dt:
-            _snapshot(rec, t, state)
-            snaps.pop(0)
+        for work in side_work:
+            work(sim, dt)
         if progress is not None:
-            progress(t, n)
+            progress(sim.t, sim.n)
+        if checkpoint is not None:
+            checkpoint(sim, time.perf_counter() - wall0)
     if progress is not None:
-        progress(t, n, force=True)
-    rec.n_steps = n
-    rec.wall_time_s = time.perf_counter() - wall0
-    return rec, state, flume
+        progress(sim.t, sim.n, force=True)
+    rec.n_steps = sim.n
+    rec.wall_time_s = sim.wall_before + time.perf_counter() - wall0
+    return rec, sim.state, sim.flume
 
 
-def run_scene(scene, threads: int | None = None, progress: bool | Progress = False):
+def run_scene(scene, threads: int | None = None, progress: bool | Progress = False,
+              checkpoint: Checkpoint | None = None, restart: dict | None = None):
     """Run a scene (a :class:`Scene`, or a mapping as in a scene file) and return its
-    results as an ``xarray.Dataset`` in the netCDF layout described in the README."""
+    results as an ``xarray.Dataset`` in the netCDF layout described in the README.
+    ``checkpoint`` and ``restart`` are as in :func:`simulate`."""
     if not isinstance(scene, Scene):
         scene = scene_from_dict(scene)
     set_threads(threads)
     if progress is True:
         progress = Progress(scene.t_end)
-    rec, state, flume = simulate(scene, progress or None)
+    rec, state, flume = simulate(scene, progress or None, checkpoint, restart)
     return build_dataset(scene, flume, state, rec)
 
 
-def run_to_file(scene, path, threads: int | None = None, log=sys.stderr) -> str:
+def run_to_file(scene, path, threads: int | None = None, log=sys.stderr,
+                checkpoint_every: float | None = None, resume: bool = False,
+                stale_restart: str = "refuse", progress: Progress | bool | None = None,
+                prefix: str = "") -> str:
     """Run a scene and write its netCDF file (atomically); progress and a summary go to
     ``log``. Returns the run's status ("completed" or "diverged"): a diverged run is a result,
-    not an error, and its file is written all the same."""
-    from .io import write_netcdf
+    not an error, and its file is written all the same.
+
+    The output path is checked and the resource guard (:mod:`isph.resources`) run before any
+    particle is built. With ``checkpoint_every`` [s of wall time] the restart file
+    ``PATH.restart`` is written on that schedule; with ``resume`` a run continues from it
+    when it exists (and starts from t = 0 when not). The restart file is removed once the
+    output is written. A restart written for another scene or version raises
+    :class:`RestartError`, or with ``stale_restart="discard"`` (the study, whose scene changed
+    with its config) is removed with a note in ``log``. ``progress``: None for a line every
+    10 s to ``log``, False for none; ``prefix`` starts every line written to ``log``."""
+    from .io import check_output_path, write_netcdf
+    from .resources import guard
 
     if not isinstance(scene, Scene):
         scene = scene_from_dict(scene)
-    ds = run_scene(scene, threads=threads, progress=Progress(scene.t_end, stream=log, every=10.0))
+    check_output_path(path)
+    log.write(prefix + guard(scene) + "\n")
+    rpath = restart_path(path)
+    restart = None
+    if resume:
+        try:
+            restart = read_restart(rpath, scene)
+        except RestartError as err:
+            if stale_restart != "discard":
+                raise
+            log.write(f"{prefix}{err}: discarded, running from the start\n")
+            rpath.unlink(missing_ok=True)
+        if restart is not None:
+            log.write(f"{prefix}resuming from {rpath} at t = {restart['t']:.6g} s, step {restart['n']}\n")
+    checkpoint = Checkpoint(rpath, checkpoint_every) if checkpoint_every else None
+    if progress is None:
+        progress = Progress(scene.t_end, stream=log, every=10.0)
+    ds = run_scene(scene, threads=threads, progress=progress, checkpoint=checkpoint,
+                   restart=restart)
     write_netcdf(ds, path)
-    log.write(f"{ds.attrs['status']}: {ds.attrs['n_steps']} steps, {ds.attrs['n_particles']} "
-              f"particles, {ds.attrs['wall_time_s']:.1f} s; {ds.attrs['status_reason']}\n")
+    if checkpoint is not None or restart is not None:
+        rpath.unlink(missing_ok=True)  # the output is complete: nothing left to resume
+    summary = (f"{ds.attrs['status']}: {ds.attrs['n_steps']} steps, {ds.attrs['n_particles']} "
+               f"particles, {ds.attrs['wall_time_s']:.1f} s wall time -> {path}")
+    if "runup" in ds:
+        summary += f"; max run-up {ds.attrs['max_runup']:.4f} m"
+    log.write(f"{prefix}{summary}; {ds.attrs['status_reason']}\n")
+    log.flush()
     return ds.attrs["status"]

@@ -7,6 +7,12 @@ properties:
   scene_defaults:
     type: object
     description: scene keys (python -m isph keys) shared by every run; checked again by isph
+  checkpoint_every_s:
+    type: number
+    exclusiveMinimum: 0
+    description: >-
+      runtime setting, not science: seconds of wall time between a run's restart files
+      (default 60); a killed study started again resumes its runs from them
   runup:
     type: object
     additionalProperties: false
