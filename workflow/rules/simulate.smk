@@ -1,5 +1,6 @@
 # One simulation job per run. Each job is one Numba thread: two jobs on two cores beat one job
-# on two threads (see benchmarks/), and oversubscribed Numba pools slow down tenfold.
+# on two threads (see benchmarks/), and oversubscribed Numba pools slow down tenfold. Memory
+# and runtime scale with the run's particle count (common.smk), for a cluster's scheduler.
 
 
 rule runup_case:
@@ -10,8 +11,8 @@ rule runup_case:
         solver=SOLVER,
     threads: 1
     resources:
-        mem_mb=2000,
-        runtime=60,
+        mem_mb=lambda w: mem_mb(runup_scene(CASES[w.test], config["runup"], DEFAULTS)),
+        runtime=lambda w: runtime_min(runup_scene(CASES[w.test], config["runup"], DEFAULTS)),
     conda:
         "../envs/isph.yaml"
     log:
@@ -30,8 +31,10 @@ rule convergence_run:
         solver=SOLVER,
     threads: 1
     resources:
-        mem_mb=4000,
-        runtime=120,
+        mem_mb=lambda w: mem_mb(convergence_scene(SPACINGS[w.dr], config["convergence"], DEFAULTS)),
+        runtime=lambda w: runtime_min(
+            convergence_scene(SPACINGS[w.dr], config["convergence"], DEFAULTS)
+        ),
     conda:
         "../envs/isph.yaml"
     log:
@@ -50,8 +53,8 @@ rule timestep_run:
         solver=SOLVER,
     threads: 1
     resources:
-        mem_mb=2000,
-        runtime=60,
+        mem_mb=lambda w: mem_mb(timestep_scene(STEPS[w.dt], config["timestep"], DEFAULTS)),
+        runtime=lambda w: runtime_min(timestep_scene(STEPS[w.dt], config["timestep"], DEFAULTS)),
     conda:
         "../envs/isph.yaml"
     log:
