@@ -1,0 +1,42 @@
+"""Determinism (issue 9): the same scene gives bitwise the same particle positions on
+repeated runs and on 1 and 2 Numba threads (each thread count in its own process, as
+`--threads` sets the pool once)."""
+import subprocess
+import sys
+
+import pytest
+import yaml
+
+from isph.io import read_netcdf
+
+SCENE = {"dr": 0.04, "depth": 0.2, "wave": {"amplitude": 0.08}, "structure": "vertical",
+         "t_end": 0.2, "dt": 0.002, "snapshots": [0.1, 0.2], "output_interval": 0.02,
+         "flume_length": 1.6}
+
+
+def run(tmp_path, name, threads):
+    scene = tmp_path / "scene.yaml"
+    scene.write_text(yaml.safe_dump(SCENE))
+    out = tmp_path / f"{name}.nc"
+    proc = subprocess.run([sys.executable, "-m", "isph", "run", str(scene), "-o", str(out),
+                           "--threads", str(threads), "--quiet"],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    return read_netcdf(out)
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("determinism")
+    return {name: run(tmp, name, threads)
+            for name, threads in (("one", 1), ("one_again", 1), ("two", 2))}
+
+
+@pytest.mark.parametrize("other", ["one_again", "two"])
+def test_positions_are_bitwise_identical(runs, other):
+    a, b = runs["one"], runs[other]
+    moved = (a.x.values[-1] != a.x.values[0]) | (a.z.values[-1] != a.z.values[0])
+    assert moved[a.kind.values == 0].mean() > 0.5  # the wave is moving the water
+    for name in ("x", "z", "u", "w", "p", "rho"):
+        assert a[name].values.tobytes() == b[name].values.tobytes(), f"{name} differs ({other})"
+    assert a.ppe_iterations.values.tolist() == b.ppe_iterations.values.tolist()
