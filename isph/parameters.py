@@ -286,6 +286,8 @@ def load_scene(path) -> Scene:
                          ) from None
     except RecursionError:
         raise SceneError("not a scene: nested too deeply to read") from None
+    except (ValueError, TypeError, OverflowError) as err:  # a tag the constructor cannot apply
+        raise SceneError(f"not valid YAML: a value cannot be read ({_key_name(err)})") from None
     return scene_from_dict(raw if raw is not None else {})
 
 
