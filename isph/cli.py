@@ -84,6 +84,18 @@ def _figures(args) -> int:
     return 1 if missing else 0
 
 
+def _animate(args) -> int:
+    from .animate import animate
+
+    try:
+        out = animate(args.run, args.output, colour=args.colour, fps=args.fps, dpi=args.dpi)
+    except (ValueError, OSError) as err:
+        print(f"isph: {err}", file=sys.stderr)
+        return 2
+    print(f"isph: wrote {out} ({out.stat().st_size / 1e6:.2f} MB)", file=sys.stderr)
+    return 0
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m isph", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
@@ -109,12 +121,21 @@ def main(argv=None) -> int:
                       help="folder for the PNG and PDF files (default: RESULTS/figures)")
     figs.add_argument("--only", nargs="+", metavar="FIG", default=None,
                       help="figures to draw, e.g. fig4 fig6 (default: all)")
+    anim = sub.add_parser("animate", help="draw a run's snapshots as a GIF (or MP4 with ffmpeg)")
+    anim.add_argument("run", help="a run's netCDF file with snapshots")
+    anim.add_argument("-o", "--output", required=True, help="RUN.gif, or RUN.mp4 where ffmpeg exists")
+    anim.add_argument("--colour", "--color", choices=["pressure", "speed"], default="pressure",
+                      help="colour the fluid particles by pressure or speed (default: pressure)")
+    anim.add_argument("--fps", type=float, default=8, help="frames per second (default: 8)")
+    anim.add_argument("--dpi", type=int, default=80, help="resolution (default: 80)")
     args = parser.parse_args(argv)
     if args.command == "keys":
         print(keys_table())
         return 0
     if args.command == "figures":
         return _figures(args)
+    if args.command == "animate":
+        return _animate(args)
     return _run(args)
 
 
