@@ -21,7 +21,6 @@ README's table (3.6 us at 2000 particles, 10.8 us at 25 000).
 from __future__ import annotations
 
 import math
-import os
 import resource
 from dataclasses import dataclass
 
