@@ -1,6 +1,10 @@
 # One simulation job per run. Each job is one Numba thread: two jobs on two cores beat one job
 # on two threads (see benchmarks/), and oversubscribed Numba pools slow down tenfold. Memory
 # and runtime scale with the run's particle count (common.smk), for a cluster's scheduler.
+# Each run checkpoints to OUTPUT.restart every `checkpoint_every_s` s of wall time (config,
+# default 60) and resumes from it when the job starts again (scripts/run_scene.py). The
+# restart file is deliberately not an output: Snakemake deletes an incomplete job's outputs,
+# and would delete the very file the rerun resumes from.
 
 
 rule runup_case:
