@@ -142,6 +142,7 @@ def test_kill_9_at_random_moments_leaves_no_truncated_output(reference, tmp_path
         proc.send_signal(signal.SIGKILL)
         runs.append((had_restart, proc.communicate()[1]))
         if out.exists():  # it finished before the kill: then it is whole
+            assert_same_run(reference, out)
             break
     had_restart = restart_path(out).exists()
     final = subprocess.run(_cli(scene_file, out, "--checkpoint-every", "0.1", "--resume"),
