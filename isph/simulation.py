@@ -4,6 +4,7 @@ The scheme itself is :func:`isph.step.advance`; this module owns the loop around
 """
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import math
@@ -201,10 +202,20 @@ class RestartError(ValueError):
 
 
 def scene_hash(scene: Scene) -> str:
-    """SHA-256 of the scene (as a nested dict) and the isph version: a restart is only valid
-    for the scene and code version that wrote it."""
-    text = json.dumps(scene.to_dict(), sort_keys=True, default=str) + "|isph " + __version__
+    """SHA-256 of the scene (as a nested dict), the isph version and the source of the isph
+    package: a restart is only valid for the scene and the code that wrote it (a run resumed
+    by changed code would be half one scheme, half another)."""
+    text = (json.dumps(scene.to_dict(), sort_keys=True, default=str) + "|isph " + __version__
+            + "|" + _code_hash())
     return hashlib.sha256(text.encode()).hexdigest()
+
+
+@functools.lru_cache(maxsize=1)
+def _code_hash() -> str:
+    digest = hashlib.sha256()
+    for path in sorted(Path(__file__).resolve().parent.glob("*.py")):
+        digest.update(path.name.encode() + path.read_bytes())
+    return digest.hexdigest()
 
 
 def restart_path(output) -> Path:
@@ -229,8 +240,8 @@ def read_restart(path, scene: Scene) -> dict | None:
         raise RestartError(f"restart file {path} is not an isph restart of format "
                            f"{RESTART_FORMAT}; remove it to run from the start")
     if payload.get("scene_hash") != scene_hash(scene):
-        what = ("another isph version (" + str(payload.get("isph_version")) + ", this is "
-                + __version__ + ")") if payload.get("scene") == scene.to_dict() else "another scene"
+        what = ("another isph version or code (" + str(payload.get("isph_version")) + ", this "
+                "is " + __version__ + ")") if payload.get("scene") == scene.to_dict() else "another scene"
         raise RestartError(f"restart file {path} was written for {what}; remove it to run this "
                            "scene from the start, or resume with the scene that wrote it")
     return payload

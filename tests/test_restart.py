@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 import yaml
 
+import isph.simulation
 from isph import scene_from_dict
 from isph.cli import main
 from isph.io import read_netcdf
@@ -79,6 +80,10 @@ def test_a_restart_of_another_scene_is_refused(tmp_path, capsys):
     other = dict(SCENE, output_interval=0.03)
     with pytest.raises(RestartError, match="another scene"):
         read_restart(restart_path(out), scene_from_dict(other))
+    with pytest.MonkeyPatch.context() as mp:  # the same scene, changed isph source
+        mp.setattr(isph.simulation, "_code_hash", lambda: "changed")
+        with pytest.raises(RestartError, match="another isph version or code"):
+            read_restart(restart_path(out), scene_from_dict(SCENE))
     scene_file = tmp_path / "other.yaml"
     scene_file.write_text(yaml.safe_dump(other))
     assert main(["run", str(scene_file), "-o", str(out), "--resume", "--quiet"]) == 2
