@@ -24,6 +24,53 @@ count as water.
 - highest-particle run-up (``runup_particle``), for comparison with particle plots: the
   elevation above still water of the highest fluid particle within 2 dr of the face that has
   at least two fluid neighbours within 2 h (a lone drop does not count; a thin jet does).
+
+The measurement view (issue 7): ``gauge_layout`` and ``measure``
+-----------------------------------------------------------------
+``runup`` above reads 0.6-1 dr low in still water on the 1:1 and 2:1 slopes and breaks 5-7 dr
+below the waterline on 4:1 and 8:1, for two reasons. Where the water meets a face at an acute
+angle theta (still water on a slope), phi at the contact point is about theta / pi < 1/2
+(the water fills an angle theta of the half disc that the wall leaves free), so the phi = 1/2
+contour bends down and meets the face below the waterline; and the lattice staircase leaves
+empty corners next to a sloping face, through which a line dr/2 off the face runs. ``measure``
+builds one cell grid per output time and reads from it:
+
+- crest (``crest_elevation``, ``crest_x``): as ``crest`` above.
+- run-up: phi sampled every dr/4 up the face on lines parallel to it, every dr/4 from the face
+  (n = 0) out to n = 2h + 3 dr/2. The wet stretch is the run of stations, from the toe up, at
+  which any line is wet (phi >= 1/2), so a gap in one line (a staircase corner) does not end
+  it; a station where every line is dry does. The run-up is the higher of two readings:
+
+  * contact line: on each line with n <= h, the last wet sample within the stretch, the edge
+    placed where phi crosses 1/2 towards the next (dry) sample and projected along the
+    normal onto the face; its elevation. This reads the tip of a tongue.
+  * water level next to the face: on each line with 2h + dr/2 <= n <= 2h + 3 dr/2, the first
+    crossing below 1/2 going up from the toe, at its own elevation (the surface seen from
+    beyond the kernel's reach of the face). This reads still water.
+
+  Minus d. Why it reads 0 at rest: a level line is at least 2h + dr/2 from the face, so its
+  kernel support (radius 2h) holds no wall particle (they lie dr/2 inside the solid) and no
+  staircase corner (the lattice is complete beyond 0.4 dr of the face): phi there is the
+  plain lattice sum. At z = d, halfway between the top fluid row and the first empty one, the
+  rows below are the mirror images of the rows above, so phi = S / 2, S = dr^2 sum W over the
+  full lattice = 0.9986-0.9998: phi crosses 1/2 at z = d. The contact-line part reads lower
+  (the bent contour), -0.2 to -1.3 dr. Measured at t = 0 on every structure at dr = 0.02 and
+  0.01 m: +0.002 to +0.006 dr (linear interpolation between samples).
+  A tongue lying on the face, one or two particles thick, whose last centre is s_last up the
+  face: its tip is the water's edge on the face half a spacing beyond, s_last + dr/2 (the
+  end of that particle's square); the contact-line part reads it within -0.10 to +0.01 dr,
+  because a blunt front meets the face at a right angle, where phi = 1/2 is where the
+  water ends (as at a vertical wall). Uncertainty: the contact-line part reads low where the
+  water meets the face at an acute angle alpha (phi at the contact point about alpha / pi),
+  up to about 1 dr for a wedge of 45 degrees; such a wedge is thinner than a particle near
+  its tip, i.e. below the resolution. When the water 2.9-3.9 dr off the face is higher
+  than the contact line (a bore arriving, run-down), the run-up reads that level. Splashes
+  above the stretch, and water beyond 2h + 3 dr/2 from the face, do not count.
+- highest-particle run-up: the highest fluid particle within 2 dr of the face with at least
+  two fluid neighbours within 2h, as ``runup_particle``, but its water's edge: the centre
+  plus dr/2 up (the top of its lattice cell), so still water reads 0 exactly (top centres at
+  d - dr/2). On a tongue m particles thick it reads the top of the outer row, above where
+  the tongue meets the face by (m - 1/2) dr cos(theta) + (1 - sin(theta)) dr / 2.
 """
 from __future__ import annotations
 
