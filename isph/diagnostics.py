@@ -349,7 +349,7 @@ def runup_from_grid(layout: GaugeLayout, phi) -> float:
         return -layout.depth  # the toe is dry
     dry_columns = np.flatnonzero(~column_wet)
     last = dry_columns[0] - 1 if dry_columns.size else s.size - 1
-    best = -math.inf
+    best = 0.0  # the toe, should no contact-line or level line be wet there
     for j in layout.edge_lines:      # contact line: up the face, projected onto it
         k = np.flatnonzero(wet[:last + 1, j])
         if k.size:
