@@ -83,6 +83,7 @@ class Progress:
         self.t_end, self.stream, self.every, self.label = t_end, stream, every, label
         self.t0 = self.last = time.perf_counter()
         self.steps_at_last = 0
+        self.t_start = 0.0  # simulated time at which this process started (a resumed run)
 
     def __call__(self, t, n_steps, force=False):
         now = time.perf_counter()
@@ -90,7 +91,8 @@ class Progress:
             return
         rate = (n_steps - self.steps_at_last) / max(now - self.last, 1e-9)
         elapsed = now - self.t0
-        left = elapsed * (self.t_end - t) / t if t > 0 else math.nan
+        done = t - self.t_start
+        left = elapsed * (self.t_end - t) / done if done > 0 else math.nan
         self.stream.write(f"{self.label}t = {t:7.3f} / {self.t_end:.3f} s | step {n_steps:6d} | "
                           f"{rate:6.1f} steps/s | elapsed {elapsed:6.0f} s | left {left:6.0f} s\n")
         self.stream.flush()
@@ -329,6 +331,8 @@ def simulate(scene: Scene, progress: Progress | None = None, checkpoint: Checkpo
     wall0 = time.perf_counter()
     sim = Simulation.start(scene) if restart is None else Simulation.from_restart(scene, restart)
     rec = sim.rec
+    if progress is not None:
+        progress.t_start, progress.steps_at_last = sim.t, sim.n
     side_work = [Outputs(), Snapshots()]  # called after every step, in this order
     while sim.t < scene.t_end - 1e-9:
         dt = min(time_step(scene, sim.state), scene.t_end - sim.t)
@@ -398,6 +402,9 @@ def run_to_file(scene, path, threads: int | None = None, log=sys.stderr,
     check_output_path(path)
     log.write(prefix + guard(scene) + "\n")
     rpath = restart_path(path)
+    for name in (Path(path).name, rpath.name):  # temporary files of a write that was killed
+        for stale in Path(path).parent.glob(f".{name}.*.part"):
+            stale.unlink(missing_ok=True)
     restart = None
     if resume:
         try:

@@ -94,9 +94,12 @@ def test_a_restart_of_another_scene_is_refused(tmp_path, capsys):
 
 def test_resume_without_a_restart_runs_from_the_start(reference, tmp_path):
     out = tmp_path / "run.nc"
+    for stale in (".run.nc.abc123.part", ".run.nc.restart.def456.part"):  # a killed write's
+        (tmp_path / stale).write_bytes(b"half")
     with open(os.devnull, "w") as log:
         run_to_file(SCENE, out, threads=1, log=log, resume=True, progress=False)
     assert_same_run(reference, out)
+    assert not list(tmp_path.glob(".*.part"))
 
 
 def test_output_and_snapshot_times_are_the_nominal_ones(reference):
