@@ -49,7 +49,7 @@ def test_killed_study_redoes_only_what_was_unfinished(tmp_path):
     rng = random.Random(2012)
     interrupted = set()
     done = {}
-    for attempt in range(2):
+    for attempt in range(3):
         proc = subprocess.Popen(command(work), cwd=ROOT, start_new_session=True,
                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         if attempt == 0:  # once a run has written a checkpoint, at a random moment after it
@@ -59,7 +59,7 @@ def test_killed_study_redoes_only_what_was_unfinished(tmp_path):
                 time.sleep(0.05)
             time.sleep(rng.uniform(0.0, 0.4))
         else:  # anywhere
-            time.sleep(rng.uniform(1.0, 5.0))
+            time.sleep(rng.uniform(1.0, 6.0))
         os.killpg(proc.pid, signal.SIGKILL)
         proc.wait()
         time.sleep(0.2)
