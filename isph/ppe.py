@@ -1,142 +1,500 @@
 """Assembly and solution of the pressure Poisson equation (Eq. 11 with the Laplacian of Eq. 17).
 
-Unknowns are the FLUID particles off the free surface (Eq. 19) and the wet WALL particles
-(those with a fluid neighbour, see :mod:`isph.step`). Free-surface particles hold P = 0
-(Dirichlet), and so do dry wall particles and their dummies: atmospheric pressure on a dry
-face, without which the dry part of a structure would be a floating block of the matrix with
-no equation fixing its level. A
-DUMMY particle's column is mapped onto its wall particle, P_dummy = P_wall (Section 3.2), which
-imposes dP/dn = 0 through the wall.
+The system has one row per FLUID and WALL particle, every step, so that its size never
+changes during a run (particles are stored fluid, wall, dummy: row i is particle i). Rows of
+particles whose pressure is prescribed are identity rows, P_i = 0: free-surface particles
+(Eq. 19, Dirichlet) and dry wall particles (no fluid neighbour), whose P = 0 is atmospheric
+pressure on a dry face (without it the dry part of a structure would be a floating block of
+the matrix with no equation fixing its level). A DUMMY particle's column is mapped onto its
+wall particle, P_dummy = P_wall (Section 3.2), which imposes dP/dn = 0 through the wall.
 
-Row i, multiplied by -1 so that the diagonal is positive:
+Row i of an unknown, multiplied by -1 so that the diagonal is positive:
 
     sum_j a_ij (P_i - P_j) = (rho*_i - rho0_i) / (rho0_i dt^2),    a_ij = -A_ij >= 0,
 
-where A_ij are the Eq. 17 pair coefficients (see :func:`isph.operators.laplacian_coefficients`).
-With the ``density_relaxation`` option alpha, fluid rows add alpha (rho0_i - rho_ref) /
-(rho_ref dt^2) to the right-hand side (see :mod:`isph.step`).
+where A_ij are the Eq. 17 pair coefficients (see :func:`isph.operators.laplacian_coefficients`)
+and prescribed neighbours drop out (P_j = 0). With the ``density_relaxation`` option alpha,
+fluid rows add alpha (rho0_i - rho_ref) / (rho_ref dt^2) to the right-hand side.
+
+The matrix is an M-matrix (positive diagonal, non-positive off-diagonals, weakly diagonally
+dominant rows) but not symmetric, because the dummy mapping adds wall columns to fluid rows
+only. It is solved by BiCGSTAB written in Numba, preconditioned by one V-cycle of classical
+(Ruge-Stueben) algebraic multigrid: pyamg builds the hierarchy (coarse grids, interpolation),
+and the cycle runs here, with two damped-Jacobi sweeps on each level and a dense inverse on the
+coarsest. Jacobi keeps every stage a parallel gather, so the cycle uses all threads and gives
+the same bits on any thread count (dot products are summed in fixed blocks). The iteration
+count does not grow as dr shrinks (about 3-5 at a relative residual of 1e-6 from dr = 0.02 to
+0.005 m, against 120-300 for Jacobi alone).
+
+The hierarchy of an earlier step preconditions the later ones (the system's size is fixed and
+particles move by a small part of dr per step); :class:`PressureSolver` rebuilds it when the
+iterations grow or it grows old, and at once when a lagged solve fails to converge.
 """
+from __future__ import annotations
+
+import math
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
-from ._jit import serial
+from ._jit import parallel, prange, serial
 from .operators import DUMMY, FLUID
+
+# Block length of the deterministic dot products: partial sums over fixed blocks, added in
+# block order, give the same result on any number of threads.
+_BLOCK = 1024
 
 
 @dataclass
 class PPEResult:
     pressure: np.ndarray   # [Pa], one value per particle (dummies carry their wall's value)
-    iterations: int        # solver iterations (0 for the direct solver)
+    iterations: int        # Krylov iterations (0 for the direct solver)
     residual: float        # final relative residual ||b - A p|| / ||b||
     converged: bool
-    n_unknowns: int
+    n_unknowns: int        # rows that are not prescribed
 
 
-@serial
-def unknown_numbering(kind, parent, free_surface):
-    """Index of each particle's unknown in the linear system, or -1 where P is prescribed.
-
-    Fluid and wall particles off the free surface are unknowns; a dummy shares the number of
-    its wall particle."""
-    n = kind.shape[0]
-    number = np.full(n, -1, dtype=np.int64)
-    count = 0
-    for i in range(n):
-        if kind[i] != DUMMY and not free_surface[i]:
-            number[i] = count
-            count += 1
-    for i in range(n):
-        if kind[i] == DUMMY:
-            number[i] = number[parent[i]]
-    return number, count
+# ------------------------------------------------------------------------------------------
+# Assembly
 
 
-@serial
-def assemble(number, n_unknowns, parent, start, index, coeff, rho0, rho_star, dt, relaxation,
-             rho_ref, is_fluid):
-    """CSR arrays (indptr, cols, vals) and right-hand side of the system described above.
-
-    Duplicate column entries (several dummies of one wall particle) are left for scipy to sum.
-    """
-    n = number.shape[0]
-    row_particle = np.empty(n_unknowns, dtype=np.int64)
-    for i in range(n):
-        r = number[i]
-        if r >= 0 and parent[i] == i:
-            row_particle[r] = i
-    indptr = np.zeros(n_unknowns + 1, dtype=np.int64)
-    for r in range(n_unknowns):
-        i = row_particle[r]
-        indptr[r + 1] = indptr[r] + 1 + (start[i + 1] - start[i])
-    cols = np.empty(indptr[-1], dtype=np.int64)
-    vals = np.zeros(indptr[-1])
-    rhs = np.empty(n_unknowns)
-    for r in range(n_unknowns):
-        i = row_particle[r]
-        q = indptr[r]
-        diag_at = q
-        cols[q] = r
-        q += 1
+@parallel
+def _assemble_rows(kind, parent, prescribed, start, index, coeff, rho0, rho_star, dt,
+                   relaxation, rho_ref, n_rows, tcols, tvals, length, rhs):
+    """Row i of the system into tcols/tvals[start[i] + i : ...] (room for the diagonal and
+    every neighbour), its length into length[i], its right-hand side into rhs[i]."""
+    for i in prange(n_rows):
+        q = start[i] + i
+        tcols[q] = i
+        if prescribed[i]:
+            tvals[q] = 1.0
+            length[i] = 1
+            rhs[i] = 0.0
+            continue
+        end = q + 1
         diag = 0.0
         for k in range(start[i], start[i + 1]):
-            j = index[k]
-            if parent[j] == i:
+            c = parent[index[k]]  # a dummy's column is its wall particle's
+            if c == i:
                 continue  # a dummy of this very wall particle: P_j = P_i, no contribution
             a = -coeff[k]
+            if a == 0.0:
+                continue  # a pair beyond the kernel's support
             diag += a
-            c = number[j]
-            if c >= 0:
-                cols[q] = c
-                vals[q] = -a
-                q += 1
-        vals[diag_at] = diag
-        # unused slots (prescribed neighbours) become explicit zeros on the diagonal
-        for s in range(q, indptr[r + 1]):
-            cols[s] = r
-        rhs[r] = (rho_star[i] - rho0[i]) / (rho0[i] * dt * dt)
-        if is_fluid[i] and relaxation > 0.0:
-            rhs[r] += relaxation * (rho0[i] - rho_ref) / (rho_ref * dt * dt)
-    return indptr, cols, vals, rhs, row_particle
+            if prescribed[c]:
+                continue  # P_c = 0 is known
+            s = -1
+            if kind[c] != FLUID:  # a wall column can come from the wall and its dummies
+                for t in range(q + 1, end):
+                    if tcols[t] == c:
+                        s = t
+                        break
+            if s < 0:
+                tcols[end] = c
+                tvals[end] = -a
+                end += 1
+            else:
+                tvals[s] -= a
+        tvals[q] = diag
+        length[i] = end - q
+        rhs[i] = (rho_star[i] - rho0[i]) / (rho0[i] * dt * dt)
+        if kind[i] == FLUID and relaxation > 0.0:
+            rhs[i] += relaxation * (rho0[i] - rho_ref) / (rho_ref * dt * dt)
 
 
-def solve(kind, parent, free_surface, start, index, coeff, rho0, rho_star, dt, p_guess,
-          method="bicgstab", rtol=1e-8, max_iter=2000, relaxation=0.0, rho_ref=1000.0):
-    """Solve the PPE; returns a :class:`PPEResult`.
+@parallel
+def _compact(start, indptr, tcols, tvals, cols, vals):
+    for i in prange(indptr.shape[0] - 1):
+        q = start[i] + i
+        for s in range(indptr[i + 1] - indptr[i]):
+            cols[indptr[i] + s] = tcols[q + s]
+            vals[indptr[i] + s] = tvals[q + s]
 
-    ``method``: "bicgstab" (Jacobi-preconditioned BiCGSTAB started from ``p_guess``, the
-    previous step's pressure) or "direct" (SuperLU). The matrix is not symmetric, because the
-    dummy mapping adds wall columns to fluid rows only, so CG does not apply.
-    """
-    number, m = unknown_numbering(kind, parent, free_surface)
-    pressure = np.zeros(kind.shape[0])
-    if m == 0:
-        return PPEResult(pressure, 0, 0.0, True, 0)
-    indptr, cols, vals, rhs, row_particle = assemble(number, m, parent, start, index, coeff,
-                                                     rho0, rho_star, dt, relaxation, rho_ref,
-                                                     kind == FLUID)
-    a = sp.csr_matrix((vals, cols, indptr), shape=(m, m))
-    a.sum_duplicates()
-    bnorm = float(np.linalg.norm(rhs))
-    iterations = 0
+
+def assemble(kind, parent, prescribed, start, index, coeff, rho0, rho_star, dt, relaxation,
+             rho_ref):
+    """CSR arrays (indptr, cols, vals; each row's diagonal first, no duplicate columns), the
+    right-hand side [1/s^2] and the number of unknown rows of the system described in the
+    module docstring. Rows are the non-dummy particles 0 .. n_rows - 1 (fluid, then wall);
+    ``prescribed`` marks particles held at P = 0."""
+    n_rows = int(np.count_nonzero(kind != DUMMY))
+    room = int(start[n_rows]) + n_rows
+    tcols = np.empty(room, dtype=np.int64)
+    tvals = np.empty(room)
+    length = np.empty(n_rows, dtype=np.int64)
+    rhs = np.empty(n_rows)
+    _assemble_rows(kind, parent, prescribed, start, index, coeff, rho0, rho_star, dt,
+                   relaxation, rho_ref, n_rows, tcols, tvals, length, rhs)
+    indptr = np.zeros(n_rows + 1, dtype=np.int64)
+    np.cumsum(length, out=indptr[1:])
+    cols = np.empty(indptr[-1], dtype=np.int64)
+    vals = np.empty(indptr[-1])
+    _compact(start, indptr, tcols, tvals, cols, vals)
+    return indptr, cols, vals, rhs, int(n_rows - np.count_nonzero(prescribed[:n_rows]))
+
+
+# ------------------------------------------------------------------------------------------
+# Parallel, deterministic building blocks
+
+
+@parallel
+def _matvec(indptr, cols, vals, x, out):
+    for i in prange(indptr.shape[0] - 1):
+        s = 0.0
+        for k in range(indptr[i], indptr[i + 1]):
+            s += vals[k] * x[cols[k]]
+        out[i] = s
+
+
+@parallel
+def _residual(indptr, cols, vals, x, b, out):
+    for i in prange(indptr.shape[0] - 1):
+        s = b[i]
+        for k in range(indptr[i], indptr[i + 1]):
+            s -= vals[k] * x[cols[k]]
+        out[i] = s
+
+
+@parallel
+def _dot(a, b):
+    n = a.shape[0]
+    nb = (n + _BLOCK - 1) // _BLOCK
+    part = np.zeros(nb)
+    for blk in prange(nb):
+        s = 0.0
+        for i in range(blk * _BLOCK, min(n, (blk + 1) * _BLOCK)):
+            s += a[i] * b[i]
+        part[blk] = s
+    total = 0.0
+    for blk in range(nb):
+        total += part[blk]
+    return total
+
+
+@serial
+def _inverse_diagonal(indptr, cols, vals):
+    n = indptr.shape[0] - 1
+    out = np.zeros(n)
+    for i in range(n):
+        for k in range(indptr[i], indptr[i + 1]):
+            if cols[k] == i:
+                out[i] = 1.0 / vals[k] if vals[k] != 0.0 else 0.0
+    return out
+
+
+@parallel
+def _jacobi_sweep(indptr, cols, vals, inv_diag, omega, b, x, out):
+    """out = x + omega D^-1 (b - A x)."""
+    for i in prange(indptr.shape[0] - 1):
+        s = b[i]
+        for k in range(indptr[i], indptr[i + 1]):
+            s -= vals[k] * x[cols[k]]
+        out[i] = x[i] + omega * inv_diag[i] * s
+
+
+# ------------------------------------------------------------------------------------------
+# The V-cycle. Levels 1 .. L-1 of the hierarchy are flat arrays with offsets; level 0 is the
+# current matrix, passed on its own.
+
+# One damped-Jacobi sweep before and one after the coarse-grid correction: the cheapest cycle
+# per unit of residual reduction of those measured (1 or 2 sweeps, omega 0.4 to 0.9).
+OMEGA = 0.8        # damping of the Jacobi smoother
+PRE_SWEEPS = 1     # Jacobi sweeps before the coarse-grid correction
+POST_SWEEPS = 1    # and after it
+
+
+@serial
+def _level(ptr_all, ip_off, d_off, level):
+    """(indptr view, data offset) of ``level`` in a flattened set of CSR matrices."""
+    return ptr_all[ip_off[level]:ip_off[level + 1]], d_off[level]
+
+
+@serial
+def _vcycle(a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0, x0,
+            a_ptr, a_cols, a_vals, a_ip, a_d, inv_diag, v_off,
+            p_ptr, p_cols, p_vals, p_ip, p_d,
+            r_ptr, r_cols, r_vals, r_ip, r_d,
+            coarse_inv, n_levels, xs, bs, ts, pre, post, omega):
+    """x0 = M^-1 b0: one V-cycle. Work vectors of level l are xs/bs/ts[v_off[l]:v_off[l+1]]."""
+    if n_levels == 1:
+        for i in range(b0.shape[0]):
+            x0[i] = a0_inv_diag[i] * b0[i]
+        return
+    for lev in range(n_levels - 1):
+        if lev == 0:
+            ptr, cl, vl, dg, b, x = a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0, x0
+        else:
+            ptr, off = _level(a_ptr, a_ip, a_d, lev)
+            m = ptr.shape[0] - 1
+            cl = a_cols[off:off + ptr[m]]
+            vl = a_vals[off:off + ptr[m]]
+            dg = inv_diag[v_off[lev]:v_off[lev + 1]]
+            b = bs[v_off[lev]:v_off[lev + 1]]
+            x = xs[v_off[lev]:v_off[lev + 1]]
+        t = ts[v_off[lev]:v_off[lev + 1]]
+        for i in range(x.shape[0]):
+            x[i] = omega * dg[i] * b[i]   # first sweep from x = 0
+        for _ in range(pre - 1):
+            _jacobi_sweep(ptr, cl, vl, dg, omega, b, x, t)
+            x[:] = t
+        _residual(ptr, cl, vl, x, b, t)
+        rp, ro = _level(r_ptr, r_ip, r_d, lev)
+        nr = rp.shape[0] - 1
+        _matvec(rp, r_cols[ro:ro + rp[nr]], r_vals[ro:ro + rp[nr]], t,
+                bs[v_off[lev + 1]:v_off[lev + 2]])
+    last = n_levels - 1
+    bc = bs[v_off[last]:v_off[last + 1]]
+    xc = xs[v_off[last]:v_off[last + 1]]
+    m = bc.shape[0]
+    for i in range(m):
+        s = 0.0
+        for j in range(m):
+            s += coarse_inv[i, j] * bc[j]
+        xc[i] = s
+    for lev in range(n_levels - 2, -1, -1):
+        if lev == 0:
+            ptr, cl, vl, dg, b, x = a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0, x0
+        else:
+            ptr, off = _level(a_ptr, a_ip, a_d, lev)
+            m = ptr.shape[0] - 1
+            cl = a_cols[off:off + ptr[m]]
+            vl = a_vals[off:off + ptr[m]]
+            dg = inv_diag[v_off[lev]:v_off[lev + 1]]
+            b = bs[v_off[lev]:v_off[lev + 1]]
+            x = xs[v_off[lev]:v_off[lev + 1]]
+        t = ts[v_off[lev]:v_off[lev + 1]]
+        pp, po = _level(p_ptr, p_ip, p_d, lev)
+        npr = pp.shape[0] - 1
+        _matvec(pp, p_cols[po:po + pp[npr]], p_vals[po:po + pp[npr]],
+                xs[v_off[lev + 1]:v_off[lev + 2]], t)
+        for i in range(x.shape[0]):
+            x[i] += t[i]
+        for _ in range(post):
+            _jacobi_sweep(ptr, cl, vl, dg, omega, b, x, t)
+            x[:] = t
+
+
+@serial
+def _bicgstab(indptr, cols, vals, inv_diag, b, x, rtol, max_iter,
+              a_ptr, a_cols, a_vals, a_ip, a_d, lev_inv_diag, v_off,
+              p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr, r_cols, r_vals, r_ip, r_d,
+              coarse_inv, n_levels, pre, post, damping):
+    """Preconditioned BiCGSTAB (van der Vorst 1992) on A x = b from the guess in ``x``
+    (updated in place). Returns (iterations, relative residual ||b - A x|| / ||b||)."""
+    n = b.shape[0]
+    bnorm = math.sqrt(_dot(b, b))
     if bnorm == 0.0:
-        sol = np.zeros(m)
-    elif method == "direct":
-        sol = spla.spsolve(a.tocsc(), rhs)
-    else:
-        diag = a.diagonal()
-        precond = sp.diags(1.0 / diag)
-        count = [0]
+        x[:] = 0.0
+        return 0, 0.0
+    nv = v_off[n_levels]
+    xs = np.zeros(nv)
+    bs = np.zeros(nv)
+    ts = np.zeros(nv)
+    r = np.empty(n)
+    _residual(indptr, cols, vals, x, b, r)
+    rnorm = math.sqrt(_dot(r, r))
+    if rnorm <= rtol * bnorm:
+        return 0, rnorm / bnorm
+    rhat = r.copy()
+    p = np.zeros(n)
+    v = np.zeros(n)
+    phat = np.empty(n)
+    shat = np.empty(n)
+    s = np.empty(n)
+    t = np.empty(n)
+    rho = 1.0
+    alpha = 1.0
+    omega = 1.0
+    it = 0
+    while it < max_iter:
+        it += 1
+        rho_new = _dot(rhat, r)
+        if rho_new == 0.0 or omega == 0.0 or not math.isfinite(rho_new):
+            break  # breakdown: report what was reached
+        beta = (rho_new / rho) * (alpha / omega)
+        rho = rho_new
+        for i in range(n):
+            p[i] = r[i] + beta * (p[i] - omega * v[i])
+        _vcycle(indptr, cols, vals, inv_diag, p, phat, a_ptr, a_cols, a_vals, a_ip, a_d,
+                lev_inv_diag, v_off, p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr, r_cols, r_vals,
+                r_ip, r_d, coarse_inv, n_levels, xs, bs, ts, pre, post, damping)
+        _matvec(indptr, cols, vals, phat, v)
+        den = _dot(rhat, v)
+        if den == 0.0 or not math.isfinite(den):
+            break
+        alpha = rho / den
+        for i in range(n):
+            s[i] = r[i] - alpha * v[i]
+        snorm = math.sqrt(_dot(s, s))
+        if snorm <= rtol * bnorm:
+            for i in range(n):
+                x[i] += alpha * phat[i]
+            r[:] = s
+            rnorm = snorm
+            break
+        _vcycle(indptr, cols, vals, inv_diag, s, shat, a_ptr, a_cols, a_vals, a_ip, a_d,
+                lev_inv_diag, v_off, p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr, r_cols, r_vals,
+                r_ip, r_d, coarse_inv, n_levels, xs, bs, ts, pre, post, damping)
+        _matvec(indptr, cols, vals, shat, t)
+        tt = _dot(t, t)
+        omega = _dot(t, s) / tt if tt > 0.0 else 0.0
+        for i in range(n):
+            x[i] += alpha * phat[i] + omega * shat[i]
+            r[i] = s[i] - omega * t[i]
+        rnorm = math.sqrt(_dot(r, r))
+        if rnorm <= rtol * bnorm:
+            break
+    # the true residual, not the recurrence's
+    _residual(indptr, cols, vals, x, b, r)
+    return it, math.sqrt(_dot(r, r)) / bnorm
 
-        def _tick(_):
-            count[0] += 1
 
-        sol, _info = spla.bicgstab(a, rhs, x0=p_guess[row_particle], rtol=rtol, atol=0.0,
-                                   maxiter=max_iter, M=precond, callback=_tick)
-        iterations = count[0]
-    residual = float(np.linalg.norm(rhs - a @ sol) / bnorm) if bnorm > 0 else 0.0
-    converged = bool(np.all(np.isfinite(sol))) and residual <= max(10 * rtol, 1e-6)
-    pressure = np.where(number >= 0, sol[np.maximum(number, 0)], 0.0)
-    return PPEResult(pressure, iterations, residual, converged, m)
+# ------------------------------------------------------------------------------------------
+# The hierarchy and the solver with memory
+
+
+def _flatten(mats):
+    """Concatenate CSR matrices into (indptr_all, cols_all, vals_all, ip_off, d_off)."""
+    ip_off = np.zeros(len(mats) + 1, dtype=np.int64)
+    d_off = np.zeros(len(mats) + 1, dtype=np.int64)
+    for k, m in enumerate(mats):
+        ip_off[k + 1] = ip_off[k] + m.shape[0] + 1
+        d_off[k + 1] = d_off[k] + m.nnz
+    ptr = np.zeros(max(ip_off[-1], 1), dtype=np.int64)
+    cols = np.zeros(max(d_off[-1], 1), dtype=np.int64)
+    vals = np.zeros(max(d_off[-1], 1))
+    for k, m in enumerate(mats):
+        ptr[ip_off[k]:ip_off[k + 1]] = m.indptr
+        cols[d_off[k]:d_off[k + 1]] = m.indices
+        vals[d_off[k]:d_off[k + 1]] = m.data
+    return ptr, cols, vals, ip_off, d_off
+
+
+class Hierarchy:
+    """Classical AMG hierarchy of one matrix, as flat arrays for :func:`_vcycle` (picklable).
+
+    ``levels = 1`` is plain Jacobi (no coarse grids)."""
+
+    MAX_COARSE = 300  # unknowns on the coarsest level, solved by a dense inverse
+
+    def __init__(self, indptr, cols, vals, multigrid=True):
+        import scipy.sparse as sp
+
+        n = indptr.shape[0] - 1
+        # a copy: scipy may share ``vals`` but not the (down-cast) column indices, and sorting
+        # would then permute the caller's values under its columns
+        a = sp.csr_matrix((vals.copy(), cols.copy(), indptr.copy()), shape=(n, n))
+        a.sort_indices()
+        if multigrid and n > self.MAX_COARSE:
+            import pyamg
+
+            ml = pyamg.ruge_stuben_solver(a, max_coarse=self.MAX_COARSE, keep=False)
+            levels = ml.levels
+        else:
+            levels = []
+        self.n_levels = max(len(levels), 1)
+        a_mats = [sp.csr_matrix((0, 0))] + [lv.A.tocsr() for lv in levels[1:]]
+        p_mats = [lv.P.tocsr() for lv in levels[:-1]] or [sp.csr_matrix((0, 0))]
+        r_mats = [lv.R.tocsr() for lv in levels[:-1]] or [sp.csr_matrix((0, 0))]
+        for m in a_mats + p_mats + r_mats:
+            m.sort_indices()
+        self.a = _flatten(a_mats)
+        self.p = _flatten(p_mats)
+        self.r = _flatten(r_mats)
+        sizes = [n] + [m.shape[0] for m in a_mats[1:]]
+        self.v_off = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
+        inv = [np.zeros(n)] + [_inverse_diagonal(m.indptr.astype(np.int64),
+                                                 m.indices.astype(np.int64), m.data)
+                               for m in a_mats[1:]]
+        self.inv_diag = np.concatenate(inv)
+        if self.n_levels > 1:
+            self.coarse_inv = np.linalg.inv(a_mats[-1].toarray())
+        else:
+            self.coarse_inv = np.zeros((1, 1))
+
+    def solve(self, indptr, cols, vals, b, x, rtol, max_iter):
+        """BiCGSTAB on the (current) matrix, preconditioned by this hierarchy; x in place."""
+        inv_diag = _inverse_diagonal(indptr, cols, vals)
+        return _bicgstab(indptr, cols, vals, inv_diag, b, x, rtol, max_iter,
+                         *self.a, self.inv_diag, self.v_off, *self.p, *self.r,
+                         self.coarse_inv, self.n_levels, PRE_SWEEPS, POST_SWEEPS, OMEGA)
+
+
+class PressureSolver:
+    """The PPE solver of a run, with memory (owned by the simulation, see
+    :class:`isph.step.Workspace`).
+
+    ``method``: "amg" (BiCGSTAB with a classical AMG V-cycle, the default), "jacobi"
+    (BiCGSTAB with a Jacobi preconditioner) or "direct" (SuperLU). The AMG hierarchy is
+    rebuilt when a solve needs more than ``growth`` iterations beyond the first solve after the
+    last build, when it is ``max_age`` steps old, and at once (the solve repeated) when a
+    lagged solve fails to converge.
+    """
+
+    def __init__(self, method="amg", rtol=1e-6, max_iter=2000, growth=2, max_age=50):
+        self.method, self.rtol, self.max_iter = method, rtol, max_iter
+        self.growth, self.max_age = growth, max_age
+        self.hierarchy = None
+        self.age = 0
+        self.base_iterations = None
+        self.last_iterations = 0
+        self.n_builds = 0
+
+    def _build(self, indptr, cols, vals):
+        self.hierarchy = Hierarchy(indptr, cols, vals, multigrid=self.method == "amg")
+        self.age = 0
+        self.base_iterations = None
+        self.n_builds += 1
+
+    def solve(self, kind, parent, prescribed, start, index, coeff, rho0, rho_star, dt, p_guess,
+              relaxation=0.0, rho_ref=1000.0, clock=None) -> PPEResult:
+        indptr, cols, vals, rhs, m = assemble(kind, parent, prescribed, start, index, coeff, rho0,
+                                              rho_star, dt, relaxation, rho_ref)
+        if clock is not None:
+            clock.lap("assembly")
+        n_rows = rhs.shape[0]
+        x = np.where(prescribed[:n_rows], 0.0, p_guess[:n_rows])
+        if m == 0:
+            iterations, residual = 0, 0.0
+            x[:] = 0.0
+        elif self.method == "direct":
+            import scipy.sparse as sp
+            import scipy.sparse.linalg as spla
+
+            a = sp.csr_matrix((vals, cols, indptr), shape=(n_rows, n_rows))
+            x = spla.spsolve(a.tocsc(), rhs)
+            r = np.empty(n_rows)
+            _residual(indptr, cols, vals, x, rhs, r)
+            bnorm = math.sqrt(_dot(rhs, rhs))
+            iterations, residual = 0, (math.sqrt(_dot(r, r)) / bnorm if bnorm > 0 else 0.0)
+        else:
+            stale = (self.hierarchy is None or self.age >= self.max_age
+                     or (self.base_iterations is not None and self.method == "amg"
+                         and self.last_iterations > self.base_iterations + self.growth))
+            if stale:
+                self._build(indptr, cols, vals)
+                if clock is not None:
+                    clock.lap("AMG setup")
+            x0 = x.copy()
+            iterations, residual = self.hierarchy.solve(indptr, cols, vals, rhs, x, self.rtol,
+                                                        self.max_iter)
+            if not self._ok(x, residual) and not stale and self.method == "amg":
+                self._build(indptr, cols, vals)
+                x = x0
+                iterations, residual = self.hierarchy.solve(indptr, cols, vals, rhs, x,
+                                                            self.rtol, self.max_iter)
+            self.age += 1
+            self.last_iterations = iterations
+            if self.base_iterations is None:
+                self.base_iterations = iterations
+        if clock is not None:
+            clock.lap("PPE solve")
+        converged = self._ok(x, residual)
+        pressure = np.zeros(kind.shape[0])
+        pressure[:n_rows] = np.where(prescribed[:n_rows], 0.0, x)
+        dummies = slice(n_rows, None)
+        pressure[dummies] = pressure[parent[dummies]]
+        return PPEResult(pressure, int(iterations), float(residual), converged, int(m))
+
+    def _ok(self, x, residual):
+        return bool(np.all(np.isfinite(x))) and residual <= max(10 * self.rtol, 1e-6)

@@ -17,6 +17,7 @@ to still water and to the solitary wave):
 """
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -63,6 +64,23 @@ class Workspace:
 
     def __init__(self):
         self.ppe = None
+        self.clock = StageClock()
+
+
+class StageClock:
+    """Wall time spent in each stage of the step, summed over steps (for the benchmarks)."""
+
+    def __init__(self):
+        self.seconds = {}
+        self._last = None
+
+    def start(self):
+        self._last = time.perf_counter()
+
+    def lap(self, stage):
+        now = time.perf_counter()
+        self.seconds[stage] = self.seconds.get(stage, 0.0) + now - self._last
+        self._last = now
 
 
 @dataclass
@@ -84,13 +102,17 @@ def advance(state: Particles, c: Constants, dt: float, flume: Flume,
     kind, parent = state.kind, state.parent
     fluid = kind == FLUID
     radius = SUPPORT * c.h
+    clock = work.clock
+    clock.start()
 
     # 0. Neighbours at r^n.
     start, index = neighbour_list(x, z, radius)
+    clock.lap("neighbours")
 
     # 1. Density allocation, Eq. 4: rho^0 from the positions at the start of the step.
     rho0 = density_summation(x, z, start, index, c.mass, c.h)
     rho0_pair = np.where(fluid, rho0, c.rho_ref)
+    clock.lap("densities")
 
     # 2. Prediction, Eqs. 5-7: gravity and viscosity, no pressure; only fluid moves.
     ax, az = viscous_acceleration(x, z, u, w, rho0_pair, kind, start, index, c.mass, c.mu,
@@ -99,9 +121,11 @@ def advance(state: Particles, c: Constants, dt: float, flume: Flume,
     w_star = np.where(fluid, w + (az - c.gravity) * dt, 0.0)
     x_star = x + u_star * dt
     z_star = z + w_star * dt
+    clock.lap("prediction")
 
     # 3. Intermediate density, Eq. 8, at r* (neighbours found again there).
     start_s, index_s = neighbour_list(x_star, z_star, radius)
+    clock.lap("neighbours")
     rho_star = density_summation(x_star, z_star, start_s, index_s, c.mass, c.h)
     rho_star_pair = np.where(fluid, rho_star, c.rho_ref)
 
@@ -115,9 +139,12 @@ def advance(state: Particles, c: Constants, dt: float, flume: Flume,
     # 5. Pressure Poisson equation, Eq. 11 with the Laplacian of Eq. 17, at r*.
     coeff = laplacian_coefficients(x_star, z_star, rho_star_pair, start_s, index_s, c.mass,
                                    c.h, c.eta)
-    sol = ppe.solve(kind, parent, free_surface, start_s, index_s, coeff, rho0, rho_star, dt,
-                    state.p, method=c.ppe_solver, rtol=c.ppe_rtol, max_iter=c.ppe_max_iter,
-                    relaxation=c.density_relaxation, rho_ref=c.rho_ref)
+    clock.lap("densities")
+    if work.ppe is None:
+        work.ppe = ppe.PressureSolver(c.ppe_solver, c.ppe_rtol, c.ppe_max_iter)
+    sol = work.ppe.solve(kind, parent, free_surface, start_s, index_s, coeff, rho0, rho_star, dt,
+                         state.p, relaxation=c.density_relaxation, rho_ref=c.rho_ref,
+                         clock=clock)
 
     # 6. Correction, Eqs. 10 and 16 (doubled on the free surface): u^{n+1} = u* + du**.
     gx, gz = pressure_gradient(x_star, z_star, sol.pressure, rho_star_pair, kind, parent,
@@ -136,6 +163,7 @@ def advance(state: Particles, c: Constants, dt: float, flume: Flume,
     # 7b. No penetration (a guard, not the paper's): a fluid particle that crossed a solid
     #     face is put back on it with its velocity into the face removed.
     kept = flume.keep_inside(x_new, z_new, u_new, w_new, fluid)
+    clock.lap("correction")
     state.x = x_new
     state.z = z_new
     state.u = u_new

@@ -1,0 +1,129 @@
+"""The PPE solvers on systems assembled from real scenes: against the direct solution, and an
+algebraic-multigrid iteration count that does not grow as the spacing shrinks."""
+import numpy as np
+import pytest
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from isph import ppe, scene_from_dict
+from isph.kernels import SUPPORT
+from isph.neighbours import neighbour_list
+from isph.operators import FLUID, WALL, density_summation, laplacian_coefficients, wet_walls
+from isph.scenes import build_particles
+from isph.simulation import constants_for
+
+
+def system_of(dr, structure="1:1", depth=0.2):
+    """The PPE inputs of the first step of a solitary wave: a hydrostatic state nudged by a
+    predicted displacement, so that the right-hand side is that of a real step."""
+    sc = scene_from_dict({"dr": dr, "depth": depth, "wave": {"amplitude": 0.3 * depth},
+                          "structure": structure, "t_end": 0.1, "dt": 0.001})
+    state, _ = build_particles(sc)
+    c = constants_for(sc, state.mass)
+    fluid = state.kind == FLUID
+    start, index = neighbour_list(state.x, state.z, SUPPORT * c.h)
+    rho0 = density_summation(state.x, state.z, start, index, c.mass, c.h)
+    dt = 0.001
+    xs = state.x + np.where(fluid, state.u * dt, 0.0)
+    zs = state.z + np.where(fluid, -c.gravity * dt * dt, 0.0)
+    start, index = neighbour_list(xs, zs, SUPPORT * c.h)
+    rho_star = density_summation(xs, zs, start, index, c.mass, c.h)
+    pair = np.where(fluid, rho_star, c.rho_ref)
+    prescribed = np.where(fluid, rho_star < c.beta * c.rho_ref,
+                          (state.kind == WALL) & ~wet_walls(state.kind, start, index))
+    coeff = laplacian_coefficients(xs, zs, pair, start, index, c.mass, c.h, c.eta)
+    return (state.kind, state.parent, prescribed, start, index, coeff, rho0, rho_star, dt,
+            state.p)
+
+
+@pytest.mark.parametrize("method", ["amg", "jacobi"])
+def test_iterative_solvers_match_the_direct_solution(method):
+    args = system_of(0.02)
+    exact = ppe.PressureSolver("direct").solve(*args)
+    sol = ppe.PressureSolver(method, rtol=1e-8).solve(*args)
+    assert sol.converged and exact.converged
+    assert sol.residual <= 1e-7
+    # a relative residual of 1e-8 bounds the pressure error by the condition number times
+    # 1e-8; 1e-5 of the largest pressure is far above that and far below anything physical
+    assert np.abs(sol.pressure - exact.pressure).max() <= 1e-5 * np.abs(exact.pressure).max()
+    kind, parent, prescribed = args[0], args[1], args[2]
+    assert np.all(sol.pressure[prescribed & (kind != 2)] == 0.0)   # Dirichlet rows
+    dummies = kind == 2
+    assert np.array_equal(sol.pressure[dummies], sol.pressure[parent[dummies]])
+
+
+def test_assembly_is_the_eq17_system():
+    """Row by row against a plain scipy build of the same equations (reduced system)."""
+    kind, parent, prescribed, start, index, coeff, rho0, rho_star, dt, _ = system_of(0.04)
+    indptr, cols, vals, rhs, m = ppe.assemble(kind, parent, prescribed, start, index, coeff,
+                                              rho0, rho_star, dt, 0.0, 1000.0)
+    n_rows = int(np.count_nonzero(kind != 2))
+    rows, cs, vs = [], [], []
+    for i in range(n_rows):
+        if prescribed[i]:
+            rows.append(i), cs.append(i), vs.append(1.0)
+            continue
+        diag = 0.0
+        for k in range(start[i], start[i + 1]):
+            j = parent[index[k]]
+            if j == i:
+                continue
+            diag -= coeff[k]
+            if not prescribed[j]:
+                rows.append(i), cs.append(j), vs.append(coeff[k])
+        rows.append(i), cs.append(i), vs.append(diag)
+    ref = sp.csr_matrix((vs, (rows, cs)), shape=(n_rows, n_rows))
+    got = sp.csr_matrix((vals, cols, indptr), shape=(n_rows, n_rows))
+    assert abs(got - ref).max() <= 1e-12 * abs(ref).max()
+    assert m == n_rows - np.count_nonzero(prescribed[:n_rows])
+    expected_rhs = np.where(prescribed[:n_rows], 0.0,
+                            (rho_star[:n_rows] - rho0[:n_rows]) / (rho0[:n_rows] * dt * dt))
+    assert np.allclose(rhs, expected_rhs, rtol=1e-14, atol=0)
+
+
+def test_multigrid_iterations_do_not_grow_as_dr_halves():
+    """Jacobi-BiCGSTAB needs about twice the iterations each time dr halves; the AMG
+    V-cycle keeps the count nearly flat (the issue's goal). Bound: at most two more iterations
+    at dr = 0.01 m than at 0.04 m, where Jacobi needs several times more."""
+    its = {}
+    for dr in (0.04, 0.02, 0.01):
+        args = system_of(dr)
+        amg = ppe.PressureSolver("amg", rtol=1e-6).solve(*args)
+        jac = ppe.PressureSolver("jacobi", rtol=1e-6).solve(*args)
+        assert amg.converged and jac.converged
+        its[dr] = (amg.iterations, jac.iterations)
+    assert its[0.01][0] <= its[0.04][0] + 2, its
+    assert its[0.01][1] >= 2 * its[0.04][1], its   # the problem does get harder for Jacobi
+
+
+def test_lagged_hierarchy_still_converges_and_is_rebuilt_when_it_fails(rng):
+    """A hierarchy built on one system preconditions a later one of the same size (here the
+    same lattice with pair coefficients changed by up to 30 %, far more than one step moves
+    them); a solve that does not converge with it is repeated with a fresh hierarchy."""
+    args = list(system_of(0.02))
+    solver = ppe.PressureSolver("amg", rtol=1e-6)
+    first = solver.solve(*args)
+    assert solver.n_builds == 1
+    args[5] = args[5] * rng.uniform(0.7, 1.3, args[5].shape)   # coefficients of Eq. 17
+    lagged = solver.solve(*args)
+    assert solver.n_builds == 1 and lagged.converged
+    assert lagged.iterations <= first.iterations + 6
+    exact = ppe.PressureSolver("direct").solve(*args)
+    assert np.abs(lagged.pressure - exact.pressure).max() <= 1e-4 * np.abs(exact.pressure).max()
+    # an iteration limit the lagged preconditioner cannot meet forces a rebuild
+    strict = ppe.PressureSolver("amg", rtol=1e-8, max_iter=1)
+    strict.solve(*system_of(0.02))
+    strict.solve(*args)
+    assert strict.n_builds == 2
+
+
+def test_solver_round_trips_through_pickle():
+    import pickle
+
+    args = system_of(0.04)
+    solver = ppe.PressureSolver("amg", rtol=1e-6)
+    solver.solve(*args)
+    clone = pickle.loads(pickle.dumps(solver))
+    one = solver.solve(*args)
+    two = clone.solve(*args)
+    assert np.array_equal(one.pressure, two.pressure)
