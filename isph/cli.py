@@ -6,7 +6,8 @@
 Exit status: 0 when the run completed, 1 when it diverged (its file is still written, with
 ``status = diverged``), 2 when the scene was refused before any computation (a bad key, an
 output path that cannot be written, too little memory, a restart of another scene), 3 when the
-output could not be written at the end (a full disk; any previous file is left intact).
+output could not be written at the end (a full disk; any previous file is left intact),
+143 when a SIGTERM stopped a run with ``--checkpoint-every`` after writing its restart file.
 """
 from __future__ import annotations
 
@@ -28,7 +29,8 @@ def _run(args) -> int:
         return refuse(err)
     from .io import OutputError, check_output_path
     from .resources import guard
-    from .simulation import Progress, RestartError, read_restart, restart_path, run_to_file
+    from .simulation import (Progress, RestartError, Stopped, read_restart, restart_path,
+                             run_to_file)
 
     try:  # everything that can refuse the run, before any particle is built
         check_output_path(args.output)
@@ -50,6 +52,8 @@ def _run(args) -> int:
     except OutputError as err:
         print(f"isph: {err}", file=sys.stderr)
         return 3
+    except Stopped as stop:  # its message is already printed
+        return 128 + stop.signum
     if status != "completed":
         print("isph: run diverged (see status_reason above)", file=sys.stderr)
         return 1

@@ -10,8 +10,10 @@ import json
 import math
 import os
 import pickle
+import signal
 import sys
 import tempfile
+import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -58,7 +60,7 @@ def constants_for(scene: Scene, mass: float) -> Constants:
                      rho_ref=reference_density(mass, scene.dr, h), ppe_solver=scene.ppe_solver,
                      ppe_rtol=scene.ppe_rtol, ppe_max_iter=scene.ppe_max_iter,
                      corrected_surface_gradient=scene.free_surface_gradient == "corrected",
-                     density_relaxation=scene.density_relaxation)
+                     density_relaxation=scene.density_relaxation, dr=scene.dr)
 
 
 def crest_gauges(flume: Flume) -> np.ndarray:
@@ -258,8 +260,12 @@ class Checkpoint:
         self.path, self.every = Path(path), float(every)
         self.last = time.perf_counter()
         self.written = 0
+        self.stop_signal = None  # set by a SIGTERM handler: checkpoint now, then stop
 
     def __call__(self, sim: Simulation, wall_now: float):
+        if self.stop_signal is not None:
+            self.write(sim, wall_now)
+            raise Stopped(self.stop_signal, self.path, sim.t, sim.n)
         now = time.perf_counter()
         if now - self.last < self.every:
             return
@@ -284,6 +290,28 @@ class Checkpoint:
     def remove(self):
         """Delete the restart file: called once the final output is written."""
         self.path.unlink(missing_ok=True)
+
+
+class Stopped(Exception):
+    """A run stopped by a signal (SIGTERM: a cluster's time limit, a shutdown) after writing
+    its restart file."""
+
+    def __init__(self, signum, path, t, n):
+        self.signum, self.path = signum, path
+        super().__init__(f"stopped by {signal.Signals(signum).name} at t = {t:.6g} s, step {n}; "
+                         f"restart file {path} written: run again with --resume")
+
+
+def _stop_on_sigterm(checkpoint: Checkpoint | None):
+    """Have SIGTERM set the checkpoint's stop flag (main thread only); returns what restores
+    the previous handler."""
+    if checkpoint is None or threading.current_thread() is not threading.main_thread():
+        return lambda: None
+
+    def handler(signum, _frame):
+        checkpoint.stop_signal = signum
+    previous = signal.signal(signal.SIGTERM, handler)
+    return lambda: signal.signal(signal.SIGTERM, previous)
 
 
 class Outputs:
@@ -390,7 +418,8 @@ def run_to_file(scene, path, threads: int | None = None, log=sys.stderr,
     particle is built. With ``checkpoint_every`` [s of wall time] the restart file
     ``PATH.restart`` is written on that schedule; with ``resume`` a run continues from it
     when it exists (and starts from t = 0 when not). The restart file is removed once the
-    output is written. A restart written for another scene or version raises
+    output is written; a SIGTERM then writes it at once and raises :class:`Stopped`. A
+    restart written for another scene or version raises
     :class:`RestartError`, or with ``stale_restart="discard"`` (the study, whose scene changed
     with its config) is removed with a note in ``log``. ``progress``: None for a line every
     10 s to ``log``, False for none; ``prefix`` starts every line written to ``log``."""
@@ -419,8 +448,16 @@ def run_to_file(scene, path, threads: int | None = None, log=sys.stderr,
     checkpoint = Checkpoint(rpath, checkpoint_every) if checkpoint_every else None
     if progress is None:
         progress = Progress(scene.t_end, stream=log, every=10.0)
-    ds = run_scene(scene, threads=threads, progress=progress, checkpoint=checkpoint,
-                   restart=restart)
+    restore = _stop_on_sigterm(checkpoint)  # a time limit's SIGTERM: checkpoint, then stop
+    try:
+        ds = run_scene(scene, threads=threads, progress=progress, checkpoint=checkpoint,
+                       restart=restart)
+    except Stopped as stop:
+        log.write(f"{prefix}{stop}\n")
+        log.flush()
+        raise
+    finally:
+        restore()
     write_netcdf(ds, path)
     if checkpoint is not None or restart is not None:
         rpath.unlink(missing_ok=True)  # the output is complete: nothing left to resume

@@ -163,3 +163,32 @@ def test_kill_9_at_random_moments_leaves_no_truncated_output(reference, tmp_path
     assert any(had for had, _err in runs), "no kill landed after a checkpoint"
     assert_same_run(reference, out)
     assert not restart_path(out).exists()
+
+
+def test_sigterm_writes_a_checkpoint_and_stops(tmp_path):
+    """A cluster's time limit sends SIGTERM: the run writes its restart file at once (here
+    long before its 1000 s schedule), exits 143, and resumes to the same file."""
+    scene = dict(SCENE, dt=0.0005)  # 600 steps, so that the signal comes mid-run
+    reference = tmp_path / "reference.nc"
+    with open(os.devnull, "w") as log:
+        run_to_file(scene, reference, threads=1, log=log, progress=False)
+    scene_file = tmp_path / "scene.yaml"
+    scene_file.write_text(yaml.safe_dump(scene))
+    out = tmp_path / "run.nc"
+    proc = subprocess.Popen(_cli(scene_file, out, "--checkpoint-every", "1000"),
+                            stderr=subprocess.PIPE, text=True)
+    line = proc.stderr.readline()  # the estimate: printed once validated, just before the run
+    assert "estimate:" in line, line
+    time.sleep(0.8)
+    proc.send_signal(signal.SIGTERM)
+    err = proc.communicate(timeout=120)[1]
+    if out.exists():
+        pytest.skip("the run ended before the signal; nothing to check")
+    assert proc.returncode == 143, err
+    assert "stopped by SIGTERM" in err and "--resume" in err
+    assert restart_path(out).exists() and not out.exists()
+    final = subprocess.run(_cli(scene_file, out, "--resume"), capture_output=True, text=True,
+                           timeout=300)
+    assert final.returncode == 0 and "resuming from" in final.stderr, final.stderr
+    assert_same_run(reference, out)
+    assert not restart_path(out).exists()
