@@ -51,6 +51,7 @@ class Record:
     status_reason: str = ""
     n_steps: int = 0
     wall_time_s: float = 0.0
+    stage_seconds: dict = field(default_factory=dict)  # wall time per stage of the step
 
 
 def constants_for(scene: Scene, mass: float) -> Constants:
@@ -244,8 +245,12 @@ def read_restart(path, scene: Scene) -> dict | None:
         raise RestartError(f"restart file {path} is not an isph restart of format "
                            f"{RESTART_FORMAT}; remove it to run from the start")
     if payload.get("scene_hash") != scene_hash(scene):
-        what = ("another isph version or code (" + str(payload.get("isph_version")) + ", this "
-                "is " + __version__ + ")") if payload.get("scene") == scene.to_dict() else "another scene"
+        if payload.get("scene") != scene.to_dict():
+            what = "another scene"
+        elif payload.get("isph_version") != __version__:
+            what = f"another isph version or code ({payload.get('isph_version')}, this is {__version__})"
+        else:
+            what = "another isph version or code (isph/*.py changed since)"
         raise RestartError(f"restart file {path} was written for {what}; remove it to run this "
                            "scene from the start, or resume with the scene that wrote it")
     return payload
@@ -373,6 +378,7 @@ def simulate(scene: Scene, progress: Progress | None = None, checkpoint: Checkpo
         rec.ppe_residual.append(report.ppe_residual)
         rec.n_free_surface.append(report.n_free_surface)
         rec.n_kept_inside.append(report.n_kept_inside)
+        sim.work.clock.start()
         failed = step_check(sim, report)
         if failed is not None:
             rec.status = "diverged"
@@ -381,6 +387,7 @@ def simulate(scene: Scene, progress: Progress | None = None, checkpoint: Checkpo
             break
         for work in side_work:
             work(sim, dt)
+        sim.work.clock.lap("diagnostics")
         if progress is not None:
             progress(sim.t, sim.n)
         if checkpoint is not None:
@@ -388,6 +395,7 @@ def simulate(scene: Scene, progress: Progress | None = None, checkpoint: Checkpo
     if progress is not None:
         progress(sim.t, sim.n, force=True)
     rec.n_steps = sim.n
+    rec.stage_seconds = dict(sim.work.clock.seconds)
     rec.wall_time_s = sim.wall_before + time.perf_counter() - wall0
     return rec, sim.state, sim.flume
 
