@@ -12,6 +12,9 @@ configfile: "config.yaml"
 validate(config, "workflow/schemas/config.schema.yaml")
 
 
+report: "workflow/report/workflow.rst"
+
+
 include: "workflow/rules/common.smk"
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/gather.smk"
@@ -24,6 +27,7 @@ localrules:
     gather_convergence,
     gather_timestep,
     figure,
+    table,
     summary,
 
 
@@ -34,3 +38,4 @@ rule all:
         "results/timestep.nc",
         "results/summary.md",
         expand("results/figures/{fig}.{ext}", fig=FIGURES, ext=["png", "pdf"]),
+        expand("results/tables/{table}.{ext}", table=TABLES, ext=["csv", "html"]),

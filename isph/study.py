@@ -135,9 +135,14 @@ def gather_runup(paths, cases, config_text="") -> xr.Dataset:
                     attrs=_attrs("Solitary-wave run-up on steep slopes: the 21 cases of Table 2", config_text))
     ds.attrs["n_completed"] = int(done.sum())
     ds.attrs["n_diverged"] = int((~done).sum())
+    _run_provenance(ds, runs)
+    return ds
+
+
+def _run_provenance(ds, runs):
+    """The isph versions and commits that made the gathered runs, as global attributes."""
     ds.attrs["run_isph_versions"] = ", ".join(sorted({r.attrs["isph_version"] for r in runs}))
     ds.attrs["run_git_commits"] = ", ".join(sorted({r.attrs["git_commit"] for r in runs}))
-    return ds
 
 
 def crest_errors(run: xr.Dataset):
@@ -196,6 +201,7 @@ def gather_convergence(paths, spacings, config_text="") -> xr.Dataset:
                      "paper_order": 1.8, "paper_error_mean_dr002": 0.1072,
                      "paper_error_mean_dr001": 0.03, "paper_error_max_dr002": 0.125,
                      "paper_error_max_dr001": 0.057})
+    _run_provenance(ds, runs)
     return ds
 
 
@@ -262,4 +268,47 @@ def gather_timestep(paths, steps, profile_time, config_text="") -> xr.Dataset:
     ds.attrs.update({"amplitude_m": a, "depth_m": d, "dr_m": float(first["scene_dr"]),
                      "profile_time_s": float(profile_time), "flume_toe_x_m": float(first["flume_toe_x"]),
                      "flume_initial_crest_x_m": x0})
+    _run_provenance(ds, runs)
     return ds
+
+
+def report_tables(runup: xr.Dataset, convergence: xr.Dataset, timestep: xr.Dataset) -> dict:
+    """The study's tables as pandas DataFrames (for results/tables/*.csv and the HTML
+    report): the Table 2 run-ups, the Eq. 25 fit, the convergence errors, the time-step runs,
+    and the provenance of each gathered file (isph version and commit of the runs)."""
+    import pandas as pd
+
+    cases = pd.DataFrame({
+        "test": runup.test.values, "a [m]": runup.a.values, "d [m]": runup.d.values,
+        "a/d": runup.a_over_d.values, "slope": runup.slope.values,
+        "R [m]": runup.runup.values, "R/d": runup.runup_over_d.values,
+        "R/d, top particle": runup.runup_particle_over_d.values,
+        "Eq. 25 R/d": runup.paper_fit_runup_over_d.values,
+        "Hall-Watts R/d": runup.hall_watts_runup_over_d.values,
+        "status": runup.status.values, "particles": runup.n_particles.values,
+        "paper particles": runup.paper_n_particles.values,
+        "wall time [s]": runup.wall_time_s.values}).round(4)
+    fit = pd.DataFrame({
+        "coefficient": ["c2 (a/d)^2", "c1 (a/d)", "c0"],
+        "this study": runup.fit_coefficient.values,
+        "standard error": runup.fit_standard_error.values,
+        "paper (Eq. 25)": runup.paper_coefficient.values}).round(4)
+    conv = pd.DataFrame({
+        "dr [m]": convergence.dr.values, "particles": convergence.n_particles.values,
+        "E mean": convergence.error_mean.values, "E max": convergence.error_max.values,
+        "status": convergence.status.values,
+        "wall time [s]": convergence.wall_time_s.values}).round(4)
+    steps = pd.DataFrame({
+        "dt [s]": timestep.dt.values, "status": timestep.status.values,
+        "steps": timestep.n_steps.values, "why it stopped": timestep.status_reason.values,
+        "wall time [s]": timestep.wall_time_s.values}).round(4)
+    rows = []
+    for name, ds in (("runup.nc", runup), ("convergence.nc", convergence), ("timestep.nc", timestep)):
+        rows.append({"file": name, "title": ds.attrs.get("title", ""),
+                     "gathered by isph": ds.attrs.get("isph_version", ""),
+                     "gathered at commit": ds.attrs.get("git_commit", ""),
+                     "runs made by isph": ds.attrs.get("run_isph_versions", ""),
+                     "runs made at commits": ds.attrs.get("run_git_commits", ""),
+                     "history": ds.attrs.get("history", "")})
+    return {"runup": cases, "fit": fit, "convergence": conv, "timestep": steps,
+            "provenance": pd.DataFrame(rows)}

@@ -1,6 +1,8 @@
 """The Snakemake study (issue 3): the committed DAG, and a small config end to end."""
 import json
+import os
 import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -123,3 +125,90 @@ def test_rerun_does_nothing(small_study):
     _, second = small_study
     assert second.returncode == 0
     assert "Nothing to be done" in second.stdout + second.stderr
+
+
+CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                  "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+
+# Appended to a copy of the report: once the report's React app is up, show every PNG result
+# as the report's own image view does (app.setView), wait for the browser to decode it, and
+# write what was rendered (and each result's caption) into the page for --dump-dom.
+RENDER_CHECK = """
+<script>
+window.addEventListener("load", async () => {
+  const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+  const out = {};
+  for (let k = 0; k < 100 && typeof app === "undefined"; k++) await sleep(100);  // React mounts async
+  for (const [path, entry] of Object.entries(results)) {
+    const rec = {caption: entry.caption || ""};
+    if (getResultMimeType(path) === "image/png") {
+      app.setView({content: "img", contentPath: entry.data_uri, resultPath: path});
+      for (let k = 0; k < 50; k++) {
+        await sleep(100);
+        const img = [...document.querySelectorAll("img")].find((i) => i.src === entry.data_uri);
+        if (img && img.complete) { rec.width = img.naturalWidth; rec.height = img.naturalHeight; break; }
+      }
+    }
+    out[path] = rec;
+  }
+  const pre = document.createElement("pre");
+  pre.id = "isph-render-check";
+  pre.textContent = JSON.stringify(out);
+  document.body.appendChild(pre);
+});
+</script>
+"""
+
+
+def _chromium():
+    found = shutil.which("chromium") or shutil.which("chromium-browser")
+    if found:
+        return found
+    if os.geteuid() != 0 or shutil.which("apt-get") is None:
+        pytest.skip("no chromium, and installing Debian's needs root and apt-get")
+    env = dict(os.environ, DEBIAN_FRONTEND="noninteractive")
+    cmd = ["apt-get", "install", "-y", "-q", "chromium"]
+    if subprocess.run(cmd, env=env, capture_output=True).returncode != 0:
+        subprocess.run(["apt-get", "update", "-q"], env=env, capture_output=True)
+        proc = subprocess.run(cmd, env=env, capture_output=True, text=True)
+        if proc.returncode != 0:
+            pytest.skip(f"apt-get could not install chromium: {proc.stderr[-500:]}")
+    return shutil.which("chromium")
+
+
+@pytest.mark.slow
+def test_report_from_results_made_elsewhere_renders_in_chromium(small_study, tmp_path):
+    """The report built where the results exist but Snakemake has no record of making them
+    (as in a fresh clone): every figure is an image the browser decodes, each with its
+    caption, and every table is in it."""
+    work, _ = small_study
+    clone = tmp_path / "clone"
+    shutil.copytree(work / "results", clone / "results",
+                    ignore=shutil.ignore_patterns("runs", "logs", "benchmarks"))
+    shutil.copy(work / "config.yaml", clone / "config.yaml")
+    proc = snakemake("--directory", str(clone), "--configfile", str(clone / "config.yaml"),
+                     "--report", str(clone / "results/report.html"))
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    assert "Missing metadata" in proc.stderr  # Snakemake says so, and builds it all the same
+    html = (clone / "results/report.html").read_text()
+    page = tmp_path / "report_check.html"
+    end = html.rindex("</body>")  # the last one: the report's scripts contain the string too
+    page.write_text(html[:end] + RENDER_CHECK + html[end:])
+    dom = subprocess.run([_chromium(), *CHROMIUM_FLAGS, f"--user-data-dir={tmp_path / 'chromium'}",
+                          "--virtual-time-budget=30000", "--dump-dom", page.as_uri()],
+                         capture_output=True, text=True, timeout=180)
+    found = re.search(r'<pre id="isph-render-check">(.*?)</pre>', dom.stdout, re.S)
+    assert found, dom.stderr[-2000:]
+    import html as html_lib
+    rendered = json.loads(html_lib.unescape(found.group(1)))
+    figures = {Path(p).name: r for p, r in rendered.items() if p.endswith(".png")}
+    assert sorted(figures) == ["fig1.png", "fig2.png", "fig4.png", "fig6.png"]
+    for name, rec in figures.items():
+        assert rec.get("width", 0) > 300 and rec.get("height", 0) > 200, (name, rec)
+    captions = {Path(p).name: r["caption"] for p, r in rendered.items()}
+    assert "Fig. 4" in captions["fig4.png"] and "runup" in captions["fig4.png"]
+    assert "0.002, 0.004" in captions["fig1.png"]  # the config that made it
+    tables = sorted(Path(p).name for p in rendered if p.endswith(".html"))
+    assert tables == [f"{t}.html" for t in sorted(["runup", "fit", "convergence", "timestep",
+                                                    "provenance"])]
+    assert "gathered at commit" in (clone / "results/tables/provenance.html").read_text()

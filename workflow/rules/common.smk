@@ -9,15 +9,19 @@ from isph.plots import FIGURE_SOURCES
 from isph.study import convergence_scene, runup_scene, timestep_scene
 
 
-def _solver_hash():
+def _solver_hash(skip=()):
     digest = hashlib.sha256()
     for path in sorted((Path(workflow.basedir) / "isph").glob("*.py")):
+        if path.name in skip:
+            continue
         digest.update(path.name.encode())
         digest.update(path.read_bytes())
     return digest.hexdigest()[:16]
 
 
-SOLVER = _solver_hash()
+# drawing code cannot change a run: editing it redraws, it does not rerun the simulations
+SOLVER = _solver_hash(skip=("plots.py", "animate.py"))
+LIBRARY = _solver_hash()
 
 
 def particles(raw_scene):
@@ -49,10 +53,10 @@ def runtime_min(raw_scene):
 
 
 def code_hash(script):
-    """The solver hash and the rule's script: as a param, results go stale when either changes
+    """The library's hash and the rule's script: as a param, results go stale when either changes
     (profiles/default leaves the script-mtime trigger out; see the README's "Redraw")."""
     path = Path(workflow.basedir) / "workflow" / "scripts" / script
-    return hashlib.sha256(SOLVER.encode() + path.read_bytes()).hexdigest()[:16]
+    return hashlib.sha256(LIBRARY.encode() + path.read_bytes()).hexdigest()[:16]
 
 DEFAULTS = config.get("scene_defaults") or {}
 CONFIG_TEXT = yaml.safe_dump(config, sort_keys=False)
@@ -60,6 +64,7 @@ CASES = {f"{c['test']:02d}": c for c in config["runup"]["cases"]}
 SPACINGS = {f"{dr:g}": dr for dr in config["convergence"]["spacings"]}
 STEPS = {f"{dt:g}": dt for dt in config["timestep"]["steps"]}
 FIGURES = list(FIGURE_SOURCES)  # each figure and the gathered file it is drawn from
+TABLES = ["runup", "fit", "convergence", "timestep", "provenance"]  # isph.study.report_tables
 
 
 wildcard_constraints:
@@ -67,3 +72,4 @@ wildcard_constraints:
     dr=r"[0-9.e-]+",
     dt=r"[0-9.e-]+",
     fig=r"fig\d+",
+    table=r"[a-z]+",

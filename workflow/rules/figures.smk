@@ -4,7 +4,12 @@ rule figure:
     input:
         lambda w: f"results/{FIGURE_SOURCES[w.fig]}",
     output:
-        png="results/figures/{fig}.png",
+        png=report(
+            "results/figures/{fig}.png",
+            caption="../report/figure.rst",
+            category="Figures",
+            labels={"figure": "{fig}"},
+        ),
         pdf="results/figures/{fig}.pdf",
     params:
         code=code_hash("figures.py"),
@@ -14,6 +19,30 @@ rule figure:
         "results/logs/figures/{fig}.log",
     script:
         "../scripts/figures.py"
+
+
+# The study's tables as CSV, and as HTML for the report (`snakemake --report results/report.html`).
+rule table:
+    input:
+        runup="results/runup.nc",
+        convergence="results/convergence.nc",
+        timestep="results/timestep.nc",
+    output:
+        csv="results/tables/{table}.csv",
+        html=report(
+            "results/tables/{table}.html",
+            caption="../report/table.rst",
+            category="Tables",
+            labels={"table": "{table}"},
+        ),
+    params:
+        code=code_hash("tables.py"),
+    conda:
+        "../envs/isph.yaml"
+    log:
+        "results/logs/tables/{table}.log",
+    script:
+        "../scripts/tables.py"
 
 
 rule summary:
