@@ -9,4 +9,4 @@ wave: {amplitude: 0.08}
 structure: vertical
 t_end: 1.09         # isph.scenes.runup_end_time: until the wave has run up and back down
 dt: 0.001
-snapshots: [0, 0.04, 0.08, 0.12, 0.16, 0.2, 0.24, 0.28, 0.32, 0.36, 0.4, 0.44, 0.48, 0.52, 0.56, 0.6, 0.64, 0.68, 0.72, 0.76, 0.8, 0.84, 0.88, 0.92, 0.96, 1, 1.04, 1.08, 1.09]
+snapshot_interval: 0.04   # every particle's state every 0.04 s: one frame each

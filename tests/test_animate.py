@@ -11,14 +11,14 @@ from isph.io import write_netcdf
 from isph.simulation import run_scene
 from conftest import scene
 
-SNAPSHOTS = [0.0, 0.1, 0.2, 0.3]
+SNAPSHOTS = [0.0, 0.1, 0.2, 0.3]  # snapshot_interval = 0.1 s over t_end = 0.3 s
 
 
 @pytest.fixture(scope="module")
 def vertical_wall_run(tmp_path_factory):
     """Table 2 test 21 (a/d = 0.4 on a vertical wall) at dr = 0.04 m for 0.3 s."""
     ds = run_scene(scene(dr=0.04, depth=0.2, wave={"amplitude": 0.08}, structure="vertical",
-                         t_end=0.3, dt=0.002, output_interval=0.02, snapshots=SNAPSHOTS),
+                         t_end=0.3, dt=0.002, output_interval=0.02, snapshot_interval=0.1),
                    threads=1, progress=False)
     path = tmp_path_factory.mktemp("animate") / "test21.nc"
     write_netcdf(ds, path)
@@ -48,7 +48,8 @@ def test_gif_has_a_frame_per_snapshot_and_the_particles_move(vertical_wall_run, 
                            "--colour", colour], capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr
     frames = _frames(out)
-    assert len(frames) == len(SNAPSHOTS) == ds.sizes["snapshot_time"]
+    assert ds.snapshot_time.values.tolist() == pytest.approx(SNAPSHOTS)
+    assert len(frames) == len(SNAPSHOTS)
     assert frames[0].shape == frames[-1].shape
     assert np.abs(frames[-1] - frames[0]).sum() > 0, "the picture does not change"
     # the gauge marker is drawn once the run-up series has a value, on the face
