@@ -4,6 +4,8 @@ The result is a compressed list: the neighbours of particle i are
 ``index[start[i]:start[i + 1]]``, every j != i with |r_i - r_j| < radius. Order within a
 particle's list is by cell, then by particle number, so a build is deterministic.
 """
+import math
+
 import numpy as np
 
 from ._jit import parallel, prange, serial
@@ -85,11 +87,59 @@ def _fill(x, z, radius2, xmin, zmin, size, ncx, ncz, cell_start, order, start, i
                         k += 1
 
 
-def neighbour_list(x, z, radius):
-    """All pairs closer than ``radius`` [m]; returns (start, index) as described above."""
+@parallel
+def _fill_capped(x, z, radius2, xmin, zmin, size, ncx, ncz, cell_start, order, cap, slots,
+                 counts):
+    """One pass: the neighbours of i into slots[i*cap : i*cap + counts[i]]. A particle with
+    more than ``cap`` has its count right but its slots incomplete (the caller checks)."""
+    n = x.shape[0]
+    for i in prange(n):
+        cx, cz = _cell_of(x[i], z[i], xmin, zmin, size, ncx, ncz)
+        k = 0
+        base = i * cap
+        for bz in range(max(cz - 1, 0), min(cz + 2, ncz)):
+            for bx in range(max(cx - 1, 0), min(cx + 2, ncx)):
+                c = bx + ncx * bz
+                for s in range(cell_start[c], cell_start[c + 1]):
+                    j = order[s]
+                    dx = x[i] - x[j]
+                    dz = z[i] - z[j]
+                    if j != i and dx * dx + dz * dz < radius2:
+                        if k < cap:
+                            slots[base + k] = j
+                        k += 1
+        counts[i] = k
+
+
+@parallel
+def _compact(slots, cap, start, index):
+    for i in prange(start.shape[0] - 1):
+        base = i * cap
+        for k in range(start[i + 1] - start[i]):
+            index[start[i] + k] = slots[base + k]
+
+
+def neighbour_list(x, z, radius, spacing=None):
+    """All pairs closer than ``radius`` [m]; returns (start, index) as described above.
+
+    With the particle ``spacing`` [m] given, the list is found in one pass over the cells with
+    room for twice the neighbours of a particle of the initial lattice (and in the two-pass
+    way, count then fill, for any particle that has more)."""
     x = np.ascontiguousarray(x, dtype=np.float64)
     z = np.ascontiguousarray(z, dtype=np.float64)
     xmin, zmin, ncx, ncz, cell_start, order = build_cells(x, z, radius)
+    if spacing is not None:
+        cap = int(2.0 * math.pi * (radius / spacing) ** 2) + 8
+        slots = np.empty(x.shape[0] * cap, dtype=np.int64)
+        counts = np.empty(x.shape[0], dtype=np.int64)
+        _fill_capped(x, z, radius * radius, xmin, zmin, radius, ncx, ncz, cell_start, order,
+                     cap, slots, counts)
+        if counts.max(initial=0) <= cap:
+            start = np.zeros(x.shape[0] + 1, dtype=np.int64)
+            np.cumsum(counts, out=start[1:])
+            index = np.empty(start[-1], dtype=np.int64)
+            _compact(slots, cap, start, index)
+            return start, index
     counts = _count(x, z, radius * radius, xmin, zmin, radius, ncx, ncz, cell_start, order)
     start = np.zeros(x.shape[0] + 1, dtype=np.int64)
     np.cumsum(counts, out=start[1:])

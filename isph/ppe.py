@@ -35,6 +35,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from ._jit import parallel, prange, serial
@@ -137,8 +138,15 @@ def assemble(kind, parent, prescribed, start, index, coeff, rho0, rho_star, dt, 
 # Parallel, deterministic building blocks
 
 
+# Each kernel has a parallel and a serial body with the same arithmetic; a parallel launch costs
+# microseconds, more than the work on a small level, so the serial one runs on one thread and
+# on levels below PARALLEL_ROWS rows. The dot products sum fixed blocks in block order in both,
+# so every variant gives the same bits.
+PARALLEL_ROWS = 4096
+
+
 @parallel
-def _matvec(indptr, cols, vals, x, out):
+def _matvec_p(indptr, cols, vals, x, out):
     for i in prange(indptr.shape[0] - 1):
         s = 0.0
         for k in range(indptr[i], indptr[i + 1]):
@@ -146,8 +154,26 @@ def _matvec(indptr, cols, vals, x, out):
         out[i] = s
 
 
+@serial
+def _matvec_s(indptr, cols, vals, x, out):
+    for i in range(indptr.shape[0] - 1):
+        s = 0.0
+        for k in range(indptr[i], indptr[i + 1]):
+            s += vals[k] * x[cols[k]]
+        out[i] = s
+
+
+@serial
+def _matvec(indptr, cols, vals, x, out, par):
+    """out = A x."""
+    if par and indptr.shape[0] > PARALLEL_ROWS:
+        _matvec_p(indptr, cols, vals, x, out)
+    else:
+        _matvec_s(indptr, cols, vals, x, out)
+
+
 @parallel
-def _residual(indptr, cols, vals, x, b, out):
+def _residual_p(indptr, cols, vals, x, b, out):
     for i in prange(indptr.shape[0] - 1):
         s = b[i]
         for k in range(indptr[i], indptr[i + 1]):
@@ -155,18 +181,54 @@ def _residual(indptr, cols, vals, x, b, out):
         out[i] = s
 
 
+@serial
+def _residual_s(indptr, cols, vals, x, b, out):
+    for i in range(indptr.shape[0] - 1):
+        s = b[i]
+        for k in range(indptr[i], indptr[i + 1]):
+            s -= vals[k] * x[cols[k]]
+        out[i] = s
+
+
+@serial
+def _residual(indptr, cols, vals, x, b, out, par):
+    """out = b - A x."""
+    if par and indptr.shape[0] > PARALLEL_ROWS:
+        _residual_p(indptr, cols, vals, x, b, out)
+    else:
+        _residual_s(indptr, cols, vals, x, b, out)
+
+
 @parallel
-def _dot(a, b):
+def _block_sums_p(a, b, part):
     n = a.shape[0]
-    nb = (n + _BLOCK - 1) // _BLOCK
-    part = np.zeros(nb)
-    for blk in prange(nb):
+    for blk in prange(part.shape[0]):
         s = 0.0
         for i in range(blk * _BLOCK, min(n, (blk + 1) * _BLOCK)):
             s += a[i] * b[i]
         part[blk] = s
+
+
+@serial
+def _block_sums_s(a, b, part):
+    n = a.shape[0]
+    for blk in range(part.shape[0]):
+        s = 0.0
+        for i in range(blk * _BLOCK, min(n, (blk + 1) * _BLOCK)):
+            s += a[i] * b[i]
+        part[blk] = s
+
+
+@serial
+def _dot(a, b, par):
+    """a . b, summed in fixed blocks (the same bits on any thread count)."""
+    part = np.empty((a.shape[0] + _BLOCK - 1) // _BLOCK)
+    if par and a.shape[0] > PARALLEL_ROWS:
+        _block_sums_p(a, b, part)
+    else:
+        _block_sums_s(a, b, part)
     total = 0.0
-    for blk in range(nb):
+    for blk in range(part.shape[0]):
         total += part[blk]
     return total
 
@@ -183,13 +245,30 @@ def _inverse_diagonal(indptr, cols, vals):
 
 
 @parallel
-def _jacobi_sweep(indptr, cols, vals, inv_diag, omega, b, x, out):
-    """out = x + omega D^-1 (b - A x)."""
+def _jacobi_sweep_p(indptr, cols, vals, inv_diag, omega, b, x, out):
     for i in prange(indptr.shape[0] - 1):
         s = b[i]
         for k in range(indptr[i], indptr[i + 1]):
             s -= vals[k] * x[cols[k]]
         out[i] = x[i] + omega * inv_diag[i] * s
+
+
+@serial
+def _jacobi_sweep_s(indptr, cols, vals, inv_diag, omega, b, x, out):
+    for i in range(indptr.shape[0] - 1):
+        s = b[i]
+        for k in range(indptr[i], indptr[i + 1]):
+            s -= vals[k] * x[cols[k]]
+        out[i] = x[i] + omega * inv_diag[i] * s
+
+
+@serial
+def _jacobi_sweep(indptr, cols, vals, inv_diag, omega, b, x, out, par):
+    """out = x + omega D^-1 (b - A x)."""
+    if par and indptr.shape[0] > PARALLEL_ROWS:
+        _jacobi_sweep_p(indptr, cols, vals, inv_diag, omega, b, x, out)
+    else:
+        _jacobi_sweep_s(indptr, cols, vals, inv_diag, omega, b, x, out)
 
 
 # ------------------------------------------------------------------------------------------
@@ -214,7 +293,7 @@ def _vcycle(a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0, x0,
             a_ptr, a_cols, a_vals, a_ip, a_d, inv_diag, v_off,
             p_ptr, p_cols, p_vals, p_ip, p_d,
             r_ptr, r_cols, r_vals, r_ip, r_d,
-            coarse_inv, n_levels, xs, bs, ts, pre, post, omega):
+            coarse_inv, n_levels, xs, bs, ts, pre, post, omega, par):
     """x0 = M^-1 b0: one V-cycle. Work vectors of level l are xs/bs/ts[v_off[l]:v_off[l+1]]."""
     if n_levels == 1:
         for i in range(b0.shape[0]):
@@ -235,13 +314,13 @@ def _vcycle(a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0, x0,
         for i in range(x.shape[0]):
             x[i] = omega * dg[i] * b[i]   # first sweep from x = 0
         for _ in range(pre - 1):
-            _jacobi_sweep(ptr, cl, vl, dg, omega, b, x, t)
+            _jacobi_sweep(ptr, cl, vl, dg, omega, b, x, t, par)
             x[:] = t
-        _residual(ptr, cl, vl, x, b, t)
+        _residual(ptr, cl, vl, x, b, t, par)
         rp, ro = _level(r_ptr, r_ip, r_d, lev)
         nr = rp.shape[0] - 1
         _matvec(rp, r_cols[ro:ro + rp[nr]], r_vals[ro:ro + rp[nr]], t,
-                bs[v_off[lev + 1]:v_off[lev + 2]])
+                bs[v_off[lev + 1]:v_off[lev + 2]], par)
     last = n_levels - 1
     bc = bs[v_off[last]:v_off[last + 1]]
     xc = xs[v_off[last]:v_off[last + 1]]
@@ -266,11 +345,11 @@ def _vcycle(a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0, x0,
         pp, po = _level(p_ptr, p_ip, p_d, lev)
         npr = pp.shape[0] - 1
         _matvec(pp, p_cols[po:po + pp[npr]], p_vals[po:po + pp[npr]],
-                xs[v_off[lev + 1]:v_off[lev + 2]], t)
+                xs[v_off[lev + 1]:v_off[lev + 2]], t, par)
         for i in range(x.shape[0]):
             x[i] += t[i]
         for _ in range(post):
-            _jacobi_sweep(ptr, cl, vl, dg, omega, b, x, t)
+            _jacobi_sweep(ptr, cl, vl, dg, omega, b, x, t, par)
             x[:] = t
 
 
@@ -278,11 +357,11 @@ def _vcycle(a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0, x0,
 def _bicgstab(indptr, cols, vals, inv_diag, b, x, rtol, max_iter,
               a_ptr, a_cols, a_vals, a_ip, a_d, lev_inv_diag, v_off,
               p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr, r_cols, r_vals, r_ip, r_d,
-              coarse_inv, n_levels, pre, post, damping):
+              coarse_inv, n_levels, pre, post, damping, par):
     """Preconditioned BiCGSTAB (van der Vorst 1992) on A x = b from the guess in ``x``
     (updated in place). Returns (iterations, relative residual ||b - A x|| / ||b||)."""
     n = b.shape[0]
-    bnorm = math.sqrt(_dot(b, b))
+    bnorm = math.sqrt(_dot(b, b, par))
     if bnorm == 0.0:
         x[:] = 0.0
         return 0, 0.0
@@ -291,8 +370,8 @@ def _bicgstab(indptr, cols, vals, inv_diag, b, x, rtol, max_iter,
     bs = np.zeros(nv)
     ts = np.zeros(nv)
     r = np.empty(n)
-    _residual(indptr, cols, vals, x, b, r)
-    rnorm = math.sqrt(_dot(r, r))
+    _residual(indptr, cols, vals, x, b, r, par)
+    rnorm = math.sqrt(_dot(r, r, par))
     if rnorm <= rtol * bnorm:
         return 0, rnorm / bnorm
     rhat = r.copy()
@@ -308,7 +387,7 @@ def _bicgstab(indptr, cols, vals, inv_diag, b, x, rtol, max_iter,
     it = 0
     while it < max_iter:
         it += 1
-        rho_new = _dot(rhat, r)
+        rho_new = _dot(rhat, r, par)
         if rho_new == 0.0 or omega == 0.0 or not math.isfinite(rho_new):
             break  # breakdown: report what was reached
         beta = (rho_new / rho) * (alpha / omega)
@@ -317,15 +396,15 @@ def _bicgstab(indptr, cols, vals, inv_diag, b, x, rtol, max_iter,
             p[i] = r[i] + beta * (p[i] - omega * v[i])
         _vcycle(indptr, cols, vals, inv_diag, p, phat, a_ptr, a_cols, a_vals, a_ip, a_d,
                 lev_inv_diag, v_off, p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr, r_cols, r_vals,
-                r_ip, r_d, coarse_inv, n_levels, xs, bs, ts, pre, post, damping)
-        _matvec(indptr, cols, vals, phat, v)
-        den = _dot(rhat, v)
+                r_ip, r_d, coarse_inv, n_levels, xs, bs, ts, pre, post, damping, par)
+        _matvec(indptr, cols, vals, phat, v, par)
+        den = _dot(rhat, v, par)
         if den == 0.0 or not math.isfinite(den):
             break
         alpha = rho / den
         for i in range(n):
             s[i] = r[i] - alpha * v[i]
-        snorm = math.sqrt(_dot(s, s))
+        snorm = math.sqrt(_dot(s, s, par))
         if snorm <= rtol * bnorm:
             for i in range(n):
                 x[i] += alpha * phat[i]
@@ -334,19 +413,19 @@ def _bicgstab(indptr, cols, vals, inv_diag, b, x, rtol, max_iter,
             break
         _vcycle(indptr, cols, vals, inv_diag, s, shat, a_ptr, a_cols, a_vals, a_ip, a_d,
                 lev_inv_diag, v_off, p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr, r_cols, r_vals,
-                r_ip, r_d, coarse_inv, n_levels, xs, bs, ts, pre, post, damping)
-        _matvec(indptr, cols, vals, shat, t)
-        tt = _dot(t, t)
-        omega = _dot(t, s) / tt if tt > 0.0 else 0.0
+                r_ip, r_d, coarse_inv, n_levels, xs, bs, ts, pre, post, damping, par)
+        _matvec(indptr, cols, vals, shat, t, par)
+        tt = _dot(t, t, par)
+        omega = _dot(t, s, par) / tt if tt > 0.0 else 0.0
         for i in range(n):
             x[i] += alpha * phat[i] + omega * shat[i]
             r[i] = s[i] - omega * t[i]
-        rnorm = math.sqrt(_dot(r, r))
+        rnorm = math.sqrt(_dot(r, r, par))
         if rnorm <= rtol * bnorm:
             break
     # the true residual, not the recurrence's
-    _residual(indptr, cols, vals, x, b, r)
-    return it, math.sqrt(_dot(r, r)) / bnorm
+    _residual(indptr, cols, vals, x, b, r, par)
+    return it, math.sqrt(_dot(r, r, par)) / bnorm
 
 
 # ------------------------------------------------------------------------------------------
@@ -375,7 +454,7 @@ class Hierarchy:
 
     ``levels = 1`` is plain Jacobi (no coarse grids)."""
 
-    MAX_COARSE = 300  # unknowns on the coarsest level, solved by a dense inverse
+    MAX_COARSE = 60  # unknowns on the coarsest level, solved by a dense inverse
 
     def __init__(self, indptr, cols, vals, multigrid=True):
         import scipy.sparse as sp
@@ -417,7 +496,8 @@ class Hierarchy:
         inv_diag = _inverse_diagonal(indptr, cols, vals)
         return _bicgstab(indptr, cols, vals, inv_diag, b, x, rtol, max_iter,
                          *self.a, self.inv_diag, self.v_off, *self.p, *self.r,
-                         self.coarse_inv, self.n_levels, PRE_SWEEPS, POST_SWEEPS, OMEGA)
+                         self.coarse_inv, self.n_levels, PRE_SWEEPS, POST_SWEEPS, OMEGA,
+                         numba.get_num_threads() > 1)
 
 
 class PressureSolver:
@@ -464,9 +544,9 @@ class PressureSolver:
             a = sp.csr_matrix((vals, cols, indptr), shape=(n_rows, n_rows))
             x = spla.spsolve(a.tocsc(), rhs)
             r = np.empty(n_rows)
-            _residual(indptr, cols, vals, x, rhs, r)
-            bnorm = math.sqrt(_dot(rhs, rhs))
-            iterations, residual = 0, (math.sqrt(_dot(r, r)) / bnorm if bnorm > 0 else 0.0)
+            _residual(indptr, cols, vals, x, rhs, r, False)
+            bnorm = math.sqrt(_dot(rhs, rhs, False))
+            iterations, residual = 0, (math.sqrt(_dot(r, r, False)) / bnorm if bnorm > 0 else 0.0)
         else:
             stale = (self.hierarchy is None or self.age >= self.max_age
                      or (self.base_iterations is not None and self.method == "amg"

@@ -46,6 +46,7 @@ class Constants:
     ppe_max_iter: int
     corrected_surface_gradient: bool = False
     density_relaxation: float = 0.0
+    dr: float | None = None   # initial particle spacing [m] (sizes the neighbour search)
 
 
 def reference_density(mass, dr, h):
@@ -106,7 +107,7 @@ def advance(state: Particles, c: Constants, dt: float, flume: Flume,
     clock.start()
 
     # 0. Neighbours at r^n.
-    start, index = neighbour_list(x, z, radius)
+    start, index = neighbour_list(x, z, radius, c.dr)
     clock.lap("neighbours")
 
     # 1. Density allocation, Eq. 4: rho^0 from the positions at the start of the step.
@@ -124,7 +125,7 @@ def advance(state: Particles, c: Constants, dt: float, flume: Flume,
     clock.lap("prediction")
 
     # 3. Intermediate density, Eq. 8, at r* (neighbours found again there).
-    start_s, index_s = neighbour_list(x_star, z_star, radius)
+    start_s, index_s = neighbour_list(x_star, z_star, radius, c.dr)
     clock.lap("neighbours")
     rho_star = density_summation(x_star, z_star, start_s, index_s, c.mass, c.h)
     rho_star_pair = np.where(fluid, rho_star, c.rho_ref)

@@ -44,3 +44,15 @@ def test_build_is_deterministic(rng):
     a = neighbour_list(x, z, 0.1)
     b = neighbour_list(x, z, 0.1)
     assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
+
+
+@pytest.mark.parametrize("spacing", [0.02, 0.2])
+def test_one_pass_list_equals_two_pass_list(rng, spacing):
+    """The one-pass build (room for twice a lattice particle's neighbours) gives the very
+    same list, order included, as count-then-fill; with a spacing far too large for the
+    particles (room overflows) it falls back to count-then-fill."""
+    x = rng.uniform(0, 1.0, 3000)
+    z = rng.uniform(0, 0.5, 3000)
+    start2, index2 = neighbour_list(x, z, 0.048)
+    start1, index1 = neighbour_list(x, z, 0.048, spacing)
+    assert np.array_equal(start1, start2) and np.array_equal(index1, index2)

@@ -1,0 +1,65 @@
+"""How loose may the PPE solve be? Run-up and crest error at relative residuals 1e-4, 1e-6 and
+1e-8 (the study's scenes: the six d = 0.2 m run-up cases of Table 2, tests 4, 5, 9, 10, 20
+and 21, and the propagation case at dr = 0.02 m), against 1e-8. Prints a table and the
+loosest tolerance that moves no run-up by more than 0.5 %.
+
+    python benchmarks/ppe_tolerance.py [--tests 4 5 9 10 20 21] [--out FILE]
+"""
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from isph import run_scene
+from isph.study import convergence_scene, runup_scene
+
+ROOT = Path(__file__).resolve().parents[1]
+TOLERANCES = (1e-8, 1e-6, 1e-4)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--tests", nargs="*", type=int, default=[4, 5, 9, 10, 20, 21])
+    ap.add_argument("--out", default=str(ROOT / "benchmarks" / "ppe_tolerance.txt"))
+    args = ap.parse_args()
+    cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
+    cases = {c["test"]: c for c in cfg["runup"]["cases"]}
+    lines = ["| scene | rtol | R [m] | R change | R top particle [m] | change | crest E mean | "
+             "crest E max | PPE it./step | wall [s] |", "|" + " --- |" * 10]
+    print("\n".join(lines), flush=True)
+    worst = {tol: 0.0 for tol in TOLERANCES}
+    scenes = [(f"test {t}", runup_scene(cases[t], cfg["runup"], cfg.get("scene_defaults")))
+              for t in args.tests]
+    scenes.append(("propagation 0.02", convergence_scene(0.02, cfg["convergence"],
+                                                         cfg.get("scene_defaults"))))
+    for name, sc in scenes:
+        ref = None
+        for tol in TOLERANCES:
+            ds = run_scene(dict(sc, ppe={"rtol": tol}), threads=1)
+            a = sc["wave"]["amplitude"]
+            err = np.abs(ds.crest_elevation.values[1:] - a) / a
+            r, rp = ds.attrs["max_runup"], ds.attrs["max_runup_particle"]
+            if ref is None:
+                ref = (r, rp)
+            dr_ = (r / ref[0] - 1) if np.isfinite(r) else np.nan
+            drp = (rp / ref[1] - 1) if np.isfinite(rp) else np.nan
+            if np.isfinite(dr_):
+                worst[tol] = max(worst[tol], abs(dr_), abs(drp))
+            lines.append(f"| {name} | {tol:g} | {r:.4f} | {100 * dr_:+.2f} % | {rp:.4f} | "
+                         f"{100 * drp:+.2f} % | {100 * err.mean():.2f} % | {100 * err.max():.2f} % | "
+                         f"{float(ds.ppe_iterations.mean()):.1f} | {ds.attrs['wall_time_s']:.1f} |")
+            print(lines[-1], flush=True)
+    ok = [tol for tol in TOLERANCES if worst[tol] <= 0.005]
+    lines.append("")
+    lines.append("largest run-up change against 1e-8: " + ", ".join(
+        f"{tol:g}: {100 * worst[tol]:.2f} %" for tol in TOLERANCES)
+        + f"; loosest within 0.5 %: {max(ok):g}")
+    print(lines[-1])
+    Path(args.out).write_text("\n".join(lines) + "\n")
+
+
+if __name__ == "__main__":
+    main()
