@@ -1,4 +1,5 @@
 """`python -m isph animate` (issue 10): a GIF of a short run-up run, one frame a snapshot."""
+import shutil
 import subprocess
 import sys
 
@@ -79,3 +80,15 @@ def test_refuses_a_run_without_snapshots_and_unknown_outputs(tmp_path):
     proc = subprocess.run([sys.executable, "-m", "isph", "animate", str(path), "-o",
                            str(tmp_path / "x.gif")], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 2 and "snapshots" in proc.stderr
+
+
+def test_mp4_with_ffmpeg_or_a_clear_refusal(vertical_wall_run, tmp_path):
+    run, _ = vertical_wall_run
+    out = tmp_path / "test21.mp4"
+    if shutil.which("ffmpeg") is None:
+        with pytest.raises(ValueError, match="needs ffmpeg"):
+            animate(run, out)
+        assert not out.exists()
+    else:
+        animate(run, out, colour="speed")
+        assert out.read_bytes()[4:8] == b"ftyp"  # an MP4 container
