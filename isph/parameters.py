@@ -19,6 +19,7 @@ STRUCTURES = ("1:1", "2:1", "4:1", "8:1", "vertical", "none")
 VELOCITY_PROFILES = ("paper", "steady")
 PPE_SOLVERS = ("amg", "jacobi", "direct")
 SURFACE_GRADIENTS = ("doubled", "corrected")
+STOPS = ("t_end", "receded")
 
 
 class SceneError(ValueError):
@@ -34,6 +35,8 @@ KEYS = {
                        "solitary-wave amplitude a; 0 (or no `wave`) is still water"),
     "wave.velocity": ("-", "paper | steady", "paper",
                       "initial velocity: Eq. 22 u = eta sqrt(g/d) (paper) or u = c eta/(d+eta) (steady)"),
+    "wave.tail": ("-", "0.001 <= tail <= 0.1", 0.01,
+                  "the flume rule's tail: where eta has fallen to this fraction of a (see README)"),
     "wave.crest_x": ("m", "auto | 0 < crest_x < flume length", "auto",
                      "initial crest position; auto: where the tail is below 1 % of a at the end wall"),
     "structure": ("-", " | ".join(STRUCTURES), REQUIRED,
@@ -47,6 +50,8 @@ KEYS = {
     "cfl": ("-", "0 < cfl <= 1", 0.1, "Courant number C of Eq. 20 (dt = C dr / u_max), with dt: cfl"),
     "dt_max": ("s", "0 < dt_max <= 0.1", 0.001, "largest step with dt: cfl"),
     "snapshots": ("s", "each 0 <= t <= t_end", [], "times at which every particle's state is written"),
+    "stop": ("-", " | ".join(STOPS), "t_end",
+             "run to t_end, or stop earlier once the run-up has peaked and drawn back (receded)"),
     "snapshot_interval": ("s", "0 (none) | 0 < snapshot_interval <= t_end", 0.0,
                           "also write every particle's state at 0, interval, 2 interval, ... <= t_end "
                           "(for animations)"),
@@ -81,6 +86,7 @@ class Scene:
     dt: float | str
     amplitude: float = 0.0
     velocity: str = "paper"
+    tail: float = 0.01
     crest_x: float | str = "auto"
     structure_height: float | str = "auto"
     flume_length: float | str = "auto"
@@ -88,6 +94,7 @@ class Scene:
     dt_max: float = 0.001
     snapshots: tuple = field(default_factory=tuple)
     snapshot_interval: float = 0.0
+    stop: str = "t_end"
     output_interval: float = 0.01
     beta: float = 0.97
     h_over_dr: float = 1.2
@@ -114,7 +121,9 @@ class Scene:
                                  "free_surface_gradient", "density_relaxation", "name")}
         out["snapshots"] = list(d["snapshots"])
         out["snapshot_interval"] = d["snapshot_interval"]
-        out["wave"] = {"amplitude": d["amplitude"], "velocity": d["velocity"], "crest_x": d["crest_x"]}
+        out["stop"] = d["stop"]
+        out["wave"] = {"amplitude": d["amplitude"], "velocity": d["velocity"], "tail": d["tail"],
+                       "crest_x": d["crest_x"]}
         out["ppe"] = {"solver": d["ppe_solver"], "rtol": d["ppe_rtol"], "max_iter": d["ppe_max_iter"]}
         return out
 
@@ -198,13 +207,14 @@ def scene_from_dict(raw: dict) -> Scene:
 
     depth = _number("depth", raw["depth"], KEYS["depth"][1], lo=0, hi=100, lo_open=True)
     dr = _number("dr", raw["dr"], f"0 < dr <= depth/4 = {depth / 4:g}", lo=0, hi=depth / 4, lo_open=True)
-    wave = _section(raw, "wave", ("amplitude", "velocity", "crest_x"))
+    wave = _section(raw, "wave", ("amplitude", "velocity", "tail", "crest_x"))
     amp_max = SOLITARY_LIMIT * depth
     amplitude = _number("wave.amplitude", wave.get("amplitude", 0.0),
                         f"0 <= amplitude <= {SOLITARY_LIMIT} * depth = {amp_max:g} (solitary-wave limit)",
                         lo=0, hi=amp_max)
     velocity = _choice("wave.velocity", wave.get("velocity", "paper"), VELOCITY_PROFILES)
     crest_x = _auto_or_number("wave.crest_x", wave.get("crest_x", "auto"), "auto or crest_x > 0", 0)
+    tail = _number("wave.tail", wave.get("tail", 0.01), KEYS["wave.tail"][1], lo=0.001, hi=0.1)
     structure = raw["structure"]
     if isinstance(structure, int) and not isinstance(structure, bool) and structure > 0:
         # YAML 1.1 reads an unquoted 2:1 as the base-60 integer 121; read it back as written
@@ -233,6 +243,7 @@ def scene_from_dict(raw: dict) -> Scene:
     if 0 < snapshot_interval and t_end / snapshot_interval > 100000:
         _fail("snapshot_interval", snapshot_interval,
               f"at most 100000 snapshots, snapshot_interval >= t_end / 100000 = {t_end / 1e5:g}")
+    stop = _choice("stop", raw.get("stop", "t_end"), STOPS)
     output_interval = _number("output_interval", raw.get("output_interval", 0.01),
                               f"0 < output_interval <= t_end = {t_end:g}", lo=0, hi=t_end, lo_open=True)
     if t_end / output_interval > 1e6:
@@ -259,7 +270,7 @@ def scene_from_dict(raw: dict) -> Scene:
     return Scene(dr=dr, depth=depth, structure=structure, t_end=t_end, dt=dt, amplitude=amplitude,
                  velocity=velocity, crest_x=crest_x, structure_height=structure_height,
                  flume_length=flume_length, cfl=cfl, dt_max=dt_max, snapshots=snapshots,
-                 snapshot_interval=snapshot_interval,
+                 snapshot_interval=snapshot_interval, stop=stop, tail=tail,
                  output_interval=output_interval, beta=beta, h_over_dr=h_over_dr,
                  viscosity=viscosity, density=density, gravity=gravity,
                  free_surface_gradient=surface_gradient, density_relaxation=relaxation,

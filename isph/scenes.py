@@ -133,7 +133,7 @@ def _round_up(value, dr):
 def build_flume(scene: Scene) -> Flume:
     """Lay out the flume of a scene by the rule in the module docstring."""
     d, a, dr = scene.depth, scene.amplitude, scene.dr
-    tail = theory.tail_length(a, d) if a > 0 else 0.0
+    tail = theory.tail_length(a, d, scene.tail) if a > 0 else 0.0
     if scene.crest_x == "auto":
         crest_x = _round_up(tail, dr) if a > 0 else 0.0
     else:
@@ -274,7 +274,7 @@ def build_particles(scene: Scene, flume: Flume | None = None) -> tuple[Particles
     return Particles(x=x, z=z, u=u, w=w, p=p, kind=kind, parent=parent, mass=mass), flume
 
 
-def runup_end_time(a, d, structure, g=9.81):
+def runup_end_time(a, d, structure, g=9.81, tail=0.01):
     """Simulated time [s] a run-up case needs with the default flume: the crest travels one tail
     length to the toe, then across the structure's width below d + 2a, plus three times
     sqrt(d/g) for the tongue to reach its top and fall back:
@@ -283,5 +283,5 @@ def runup_end_time(a, d, structure, g=9.81):
     """
     theta = SLOPE_ANGLE[structure]
     run = 0.0 if structure == "vertical" else (d + 2 * a) / math.tan(theta)
-    t = (theory.tail_length(a, d) + run) / theory.celerity(a, d, g) + 3.0 * math.sqrt(d / g)
+    t = (theory.tail_length(a, d, tail) + run) / theory.celerity(a, d, g) + 3.0 * math.sqrt(d / g)
     return round(t, 2)

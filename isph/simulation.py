@@ -170,6 +170,7 @@ class Simulation:
         self.face = self.flume.runup_face()
         self.out_times = output_times(scene)
         self.speed_limit = 10.0 * theory.celerity(scene.amplitude, scene.depth, scene.gravity)
+        self.stopped = ""  # why the run ended before t_end, when a stop criterion fired
 
     @classmethod
     def start(cls, scene: Scene) -> "Simulation":
@@ -329,6 +330,31 @@ class Outputs:
             sim.next_out += 1
 
 
+class RunupReceded:
+    """The stop criterion ``stop: receded``: a run-up run ends at the output where both run-up
+    measures (the gauge and the highest particle) have peaked at a or more and fallen back
+    below half their peak: the water has run up and drawn back, and nothing later can raise
+    the maximum run-up (a reflected wave returns to the structure only after crossing the
+    flume twice). Checked at each new output."""
+
+    def __init__(self):
+        self.seen = 0
+
+    def __call__(self, sim: Simulation, dt: float):
+        rec = sim.rec
+        if sim.scene.stop != "receded" or sim.face is None or len(rec.runup) == self.seen:
+            return
+        self.seen = len(rec.runup)
+        a = sim.scene.amplitude
+        for series in (rec.runup, rec.runup_particle):
+            values = np.asarray(series, float)
+            peak = np.nanmax(values) if np.isfinite(values).any() else np.nan
+            if not (peak >= a > 0) or not values[-1] < 0.5 * peak:
+                return
+        sim.stopped = (f"stop: receded at t = {rec.time[-1]:.6g} s (both run-up measures below "
+                       f"half their peaks)")
+
+
 class Snapshots:
     """Every particle's state on the schedule "at these times" (labelled with the requested
     time)."""
@@ -366,8 +392,8 @@ def simulate(scene: Scene, progress: Progress | None = None, checkpoint: Checkpo
     rec = sim.rec
     if progress is not None:
         progress.t_start, progress.steps_at_last = sim.t, sim.n
-    side_work = [Outputs(), Snapshots()]  # called after every step, in this order
-    while sim.t < scene.t_end - 1e-9:
+    side_work = [Outputs(), Snapshots(), RunupReceded()]  # after every step, in this order
+    while sim.t < scene.t_end - 1e-9 and not sim.stopped:
         dt = min(time_step(scene, sim.state), scene.t_end - sim.t)
         report = advance(sim.state, sim.c, dt, sim.flume, sim.work)
         sim.t += dt
@@ -394,6 +420,8 @@ def simulate(scene: Scene, progress: Progress | None = None, checkpoint: Checkpo
             checkpoint(sim, time.perf_counter() - wall0)
     if progress is not None:
         progress(sim.t, sim.n, force=True)
+    if sim.stopped and rec.status == "completed":
+        rec.status_reason = sim.stopped
     rec.n_steps = sim.n
     rec.stage_seconds = dict(sim.work.clock.seconds)
     rec.wall_time_s = sim.wall_before + time.perf_counter() - wall0

@@ -116,8 +116,11 @@ def advance(state: Particles, c: Constants, dt: float, flume: Flume,
     clock.lap("densities")
 
     # 2. Prediction, Eqs. 5-7: gravity and viscosity, no pressure; only fluid moves.
-    ax, az = viscous_acceleration(x, z, u, w, rho0_pair, kind, start, index, c.mass, c.mu,
-                                  c.h, c.eta)
+    if c.mu > 0.0:
+        ax, az = viscous_acceleration(x, z, u, w, rho0_pair, kind, start, index, c.mass, c.mu,
+                                      c.h, c.eta)
+    else:  # inviscid: the term is zero, skip its pass over the pairs
+        ax = az = np.zeros_like(x)
     u_star = np.where(fluid, u + ax * dt, 0.0)
     w_star = np.where(fluid, w + (az - c.gravity) * dt, 0.0)
     x_star = x + u_star * dt

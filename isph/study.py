@@ -19,13 +19,16 @@ from .scenes import SLOPE_ANGLE, runup_end_time
 
 def runup_scene(case: dict, runup: dict, defaults: dict | None = None) -> dict:
     """Scene of one Table 2 case (keys test, a, d, slope) with the study settings ``runup``."""
+    tail = runup.get("tail", 0.01)
     t_end = runup["t_end"]
     if t_end == "auto":
-        t_end = runup_end_time(case["a"], case["d"], case["slope"])
+        t_end = runup_end_time(case["a"], case["d"], case["slope"], tail=tail)
     raw = dict(defaults or {})
     raw.update({"name": f"Table 2 test {case['test']}", "dr": runup["dr"], "depth": case["d"],
-                "wave": {"amplitude": case["a"]}, "structure": case["slope"],
+                "wave": {"amplitude": case["a"], "tail": tail}, "structure": case["slope"],
                 "t_end": float(t_end), "dt": runup["dt"]})
+    if "stop" in runup:
+        raw["stop"] = runup["stop"]
     return raw
 
 

@@ -24,6 +24,14 @@ properties:
         oneOf:
           - {type: number, exclusiveMinimum: 0}
           - {const: auto}
+      tail:
+        type: number
+        minimum: 0.001
+        maximum: 0.1
+        description: the flume rule's tail, a fraction of a (scene key wave.tail; default 0.01)
+      stop:
+        enum: [t_end, receded]
+        description: scene key stop; receded ends a run once its run-up has peaked and drawn back
       cases:
         type: array
         minItems: 1
