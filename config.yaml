@@ -6,11 +6,14 @@ scene_defaults:
   output_interval: 0.01
 
 # Run-up on steep slopes, Table 2 of the paper, all at dr = 0.02 m and dt = 0.001 s.
-# t_end: auto = until the wave has run up and back down (isph.scenes.runup_end_time).
+# t_end: auto = until the wave has run up and back down (isph.scenes.runup_end_time); with
+# stop: receded a run ends earlier, once both run-up measures have fallen below half their peak
+# (the same maximum run-up, 6 % fewer steps; benchmarks/savings.py).
 runup:
   dr: 0.02
   dt: 0.001
   t_end: auto
+  stop: receded
   cases:
     # test, a [m], d [m], slope (vertical:horizontal), particles in the paper's run
     - {test: 1,  a: 0.04, d: 0.4, slope: "1:1",      paper_n_particles: 4619}

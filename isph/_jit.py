@@ -3,13 +3,32 @@
 ``fastmath`` is restricted to flags that keep NaN and infinity semantics: the blow-up checks
 in :mod:`isph.diagnostics` rely on ``isfinite`` working inside kernels.
 """
-import numba
+import os
+
+# Numba's OpenMP threads wait for work by spinning; two processes side by side on a small
+# machine then spin against each other (a run took 7.7 times as long next to another).
+# Passive waiting gives the core back at once; set before Numba starts its thread pool.
+os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+
+import numba  # noqa: E402
 
 FASTMATH = {"nsz", "arcp", "contract", "afn", "reassoc"}
 
 serial = numba.njit(cache=True, fastmath=FASTMATH, error_model="numpy")
 parallel = numba.njit(cache=True, fastmath=FASTMATH, error_model="numpy", parallel=True)
 prange = numba.prange
+
+
+# Below this many particles a second thread gains little (the parallel regions are short), and
+# one thread per run lets runs side by side keep a core each: the default thread count is 1
+# there, and all cores above it.
+PARTICLES_PER_EXTRA_THREAD = 15000
+
+
+def default_threads(n_particles: float) -> int:
+    """Threads a run of ``n_particles`` gets when none are asked for."""
+    wanted = int(n_particles // PARTICLES_PER_EXTRA_THREAD) + 1
+    return max(1, min(numba.config.NUMBA_NUM_THREADS, wanted))
 
 
 def set_threads(n: int | None) -> int:

@@ -106,7 +106,8 @@ def main(argv=None) -> int:
     run = sub.add_parser("run", help="run a scene file and write its netCDF results")
     run.add_argument("scene", help="scene file (YAML); `python -m isph keys` lists its keys")
     run.add_argument("-o", "--output", required=True, help="netCDF file to write")
-    run.add_argument("--threads", type=int, default=None, help="Numba threads (default: all)")
+    run.add_argument("--threads", type=int, default=None,
+                     help="Numba threads (default: 1 below 15,000 particles, else all cores)")
     run.add_argument("--quiet", action="store_true", help="no progress lines")
     run.add_argument("--checkpoint-every", type=_seconds, default=None, metavar="SECONDS",
                      help="write the restart file OUTPUT.restart every SECONDS of wall time "

@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__, diagnostics, theory
-from ._jit import set_threads
+from ._jit import default_threads, set_threads
 from .io import build_dataset
 from .operators import FLUID, density_summation
 from .neighbours import neighbour_list
@@ -435,6 +435,10 @@ def run_scene(scene, threads: int | None = None, progress: bool | Progress = Fal
     ``checkpoint`` and ``restart`` are as in :func:`simulate`."""
     if not isinstance(scene, Scene):
         scene = scene_from_dict(scene)
+    if threads is None:
+        from .resources import particle_count
+
+        threads = default_threads(particle_count(scene))
     set_threads(threads)
     if progress is True:
         progress = Progress(scene.t_end)
