@@ -14,28 +14,21 @@ count as water.
 
 - ``surface_elevation``: at a gauge x, the highest z where phi crosses 1/2, found by stepping
   down from above the highest particle in steps of dr/8 and interpolating linearly, minus d.
-- crest (``crest_elevation``, ``crest_x``): the largest surface elevation over gauges every
-  dr/2 along the flat part of the flume (0 < x < toe), and where it is.
-- run-up (``runup``): the wet stretch of the structure face that is connected to the toe.
-  phi is sampled every dr/4 along a line parallel to the face, dr/2 into the fluid, going up
-  from the toe; the stretch ends at the first crossing below 1/2, and the run-up is the
-  elevation of that point of the face above still water. Water that left the tongue (a
-  splash above it, a jet off a vertical wall) does not count until it lands connected.
-- highest-particle run-up (``runup_particle``), for comparison with particle plots: the
-  elevation above still water of the highest fluid particle within 2 dr of the face that has
-  at least two fluid neighbours within 2 h (a lone drop does not count; a thin jet does).
 
-The measurement view (issue 7): ``gauge_layout`` and ``measure``
------------------------------------------------------------------
-``runup`` above reads 0.6-1 dr low in still water on the 1:1 and 2:1 slopes and breaks 5-7 dr
-below the waterline on 4:1 and 8:1, for two reasons. Where the water meets a face at an acute
+The measurement view: ``gauge_layout`` and ``measure``
+------------------------------------------------------
+A single line of phi samples dr/2 off the face (the gauge before this one) read 0.6-1 dr low
+in still water on the 1:1 and 2:1 slopes and broke 5-7 dr below the waterline on 4:1 and
+8:1, for two reasons. Where the water meets a face at an acute
 angle theta (still water on a slope), phi at the contact point is about theta / pi < 1/2
 (the water fills an angle theta of the half disc that the wall leaves free), so the phi = 1/2
 contour bends down and meets the face below the waterline; and the lattice staircase leaves
 empty corners next to a sloping face, through which a line dr/2 off the face runs. ``measure``
 builds one cell grid per output time and reads from it:
 
-- crest (``crest_elevation``, ``crest_x``): as ``crest`` above.
+- crest (``crest_elevation``, ``crest_x``): the largest surface elevation over gauges every
+  dr/2 along the flat part of the flume (0 < x < toe), and where it is (refined by a parabola
+  through the highest gauge and its neighbours).
 - run-up: phi sampled every dr/4 up the face on lines parallel to it, every dr/4 from the face
   (n = 0) out to n = 2h + 3 dr/2. The wet stretch is the run of stations, from the toe up, at
   which any line is wet (phi >= 1/2), so a gap in one line (a staircase corner) does not end
@@ -67,7 +60,8 @@ builds one cell grid per output time and reads from it:
   than the contact line (a bore arriving, run-down), the run-up reads that level. Splashes
   above the stretch, and water beyond 2h + 3 dr/2 from the face, do not count.
 - highest-particle run-up: the highest fluid particle within 2 dr of the face with at least
-  two fluid neighbours within 2h, as ``runup_particle``, but its water's edge: the centre
+  two fluid neighbours within 2h (a lone drop does not count; a thin jet does), and its
+  water's edge: the centre
   plus dr/2 up (the top of its lattice cell), so still water reads 0 exactly (top centres at
   d - dr/2). On a tongue m particles thick it reads the top of the outer row, above where
   the tongue meets the face by (m - 1/2) dr cos(theta) + (1 - sin(theta)) dr / 2.
@@ -153,74 +147,6 @@ def surface_elevation(gauge_x, x, z, kind, dr, h, depth):
     return _surface_levels(np.asarray(gauge_x, float), z_hi, 0.0, dr / 8.0, x, z, is_fluid,
                            dr * dr, h) - depth
 
-
-def crest(gauge_x, x, z, kind, dr, h, depth):
-    """(crest elevation above still water [m], its x [m]) over the gauges, the position
-    refined by a parabola through the highest gauge and its two neighbours."""
-    eta = surface_elevation(gauge_x, x, z, kind, dr, h, depth)
-    if not np.any(np.isfinite(eta)):
-        return math.nan, math.nan
-    k = int(np.nanargmax(eta))
-    xc = float(gauge_x[k])
-    if 0 < k < len(gauge_x) - 1 and np.all(np.isfinite(eta[k - 1:k + 2])):
-        e0, e1, e2 = eta[k - 1], eta[k], eta[k + 1]
-        den = e0 - 2 * e1 + e2
-        if den < 0:
-            xc += 0.5 * (e0 - e2) / den * (gauge_x[k + 1] - gauge_x[k])
-    return float(eta[k]), xc
-
-
-def runup(face, x, z, kind, dr, h, depth):
-    """Run-up above still water [m] on the structure face ``face`` = (origin, tangent, normal,
-    length) from :meth:`isph.scenes.Flume.runup_face`; see the module docstring."""
-    origin, t, n, length = face
-    s = np.arange(0.0, length, dr / 4.0)
-    px = origin[0] + s * t[0] + 0.5 * dr * n[0]
-    pz = origin[1] + s * t[1] + 0.5 * dr * n[1]
-    phi = fluid_fraction(px, pz, x, z, kind == FLUID, dr * dr, h)
-    return runup_from_profile(s, phi, t) - depth
-
-
-def runup_from_profile(s, phi, tangent):
-    """Elevation [m] of the upper end of the wet stretch (phi >= 1/2) that starts at s = 0,
-    given phi sampled at distances s [m] up a face of unit tangent ``tangent``."""
-    dry = np.flatnonzero(phi < 0.5)
-    if dry.size == 0:
-        s_tip = s[-1]
-    elif dry[0] == 0:
-        s_tip = 0.0
-    else:
-        k = dry[0]
-        s_tip = s[k - 1] + (phi[k - 1] - 0.5) / (phi[k - 1] - phi[k]) * (s[k] - s[k - 1])
-    return float(s_tip * tangent[1])
-
-
-def runup_particle(face, x, z, kind, dr, h, depth):
-    """Highest-particle run-up [m] above still water (see the module docstring), NaN when no
-    fluid particle is near the face."""
-    from scipy.spatial import cKDTree
-
-    origin, t, n, _length = face
-    fluid = kind == FLUID
-    fx, fz = x[fluid], z[fluid]
-    rel_x, rel_z = fx - origin[0], fz - origin[1]
-    normal = rel_x * n[0] + rel_z * n[1]
-    along = rel_x * t[0] + rel_z * t[1]
-    near = (normal >= 0.0) & (normal <= 2.0 * dr) & (along >= 0.0)
-    if not near.any():
-        return math.nan
-    tree = cKDTree(np.c_[fx, fz])
-    pts = np.c_[fx[near], fz[near]]
-    counts = np.array([len(c) - 1 for c in tree.query_ball_point(pts, 2.0 * h)])
-    ok = counts >= 2
-    if not ok.any():
-        return math.nan
-    return float(fz[near][ok].max() - depth)
-
-
-# --- The gauge of issue 7: one measurement view per output time ------------------------------
-# Not yet called by the simulation (it still records `crest`, `runup` and `runup_particle`
-# above); see the module docstring, "The measurement view".
 
 @parallel
 def _phi_on_grid(px, pz, x, z, is_fluid, vol, h, xmin, zmin, size, ncx, ncz, cell_start, order):

@@ -83,12 +83,16 @@ def build_dataset(scene, flume, state, rec) -> xr.Dataset:
     }
     if flume.theta is not None:
         data["runup"] = _var(("time",), rec.runup[:n_time], "m",
-                             "run-up: elevation above still water of the upper end of the wet "
-                             "stretch of the structure face connected to the toe")
+                             "run-up: elevation above still water of the water's edge on the "
+                             "structure face, the higher of the contact line (upper end of the "
+                             "wet stretch connected to the toe, projected onto the face) and "
+                             "the water level 2h + dr/2 to 2h + 3dr/2 off the face (fluid "
+                             "fraction 1/2)")
         data["runup_particle"] = _var(("time",), rec.runup_particle[:n_time], "m",
                                       "highest-particle run-up: elevation above still water of "
-                                      "the highest fluid particle within 2 dr of the structure "
-                                      "face with two or more fluid neighbours")
+                                      "the top edge (centre + dr/2) of the highest fluid "
+                                      "particle within 2 dr of the structure face with two or "
+                                      "more fluid neighbours")
     n_snap = len(rec.snapshot_time)
     n = state.x.shape[0]
     snap_names = {

@@ -27,7 +27,7 @@ from .operators import FLUID, density_summation
 from .neighbours import neighbour_list
 from .kernels import SUPPORT
 from .parameters import Scene, scene_from_dict
-from .scenes import Flume, Particles, build_flume, build_particles
+from .scenes import Particles, build_flume, build_particles
 from .step import Constants, Workspace, advance, reference_density
 
 
@@ -64,12 +64,6 @@ def constants_for(scene: Scene, mass: float) -> Constants:
                      density_relaxation=scene.density_relaxation, dr=scene.dr)
 
 
-def crest_gauges(flume: Flume) -> np.ndarray:
-    """Gauge positions for the crest: every dr/2 over the flat part of the flume [m]."""
-    dr = flume.dr
-    return np.arange(0.5 * dr, flume.x_toe - 0.25 * dr, 0.5 * dr)
-
-
 def time_step(scene: Scene, state: Particles) -> float:
     """Fixed dt, or the Courant limit of Eq. 20, dt = C dr / u_max, capped at dt_max [s]."""
     if scene.dt != "cfl":
@@ -102,16 +96,15 @@ class Progress:
         self.last, self.steps_at_last = now, n_steps
 
 
-def _measure(rec: Record, t, state, flume, scene, gauges, face):
-    eta, xc = diagnostics.crest(gauges, state.x, state.z, state.kind, scene.dr, scene.h, scene.depth)
+def _measure(rec: Record, t, state, layout: diagnostics.GaugeLayout):
+    """The gauges at one output time (one cell grid for all, :func:`diagnostics.measure`)."""
+    m = diagnostics.measure(state.x, state.z, state.kind, layout)
     rec.time.append(t)
-    rec.crest_elevation.append(eta)
-    rec.crest_x.append(xc)
-    if face is not None:
-        rec.runup.append(diagnostics.runup(face, state.x, state.z, state.kind, scene.dr, scene.h,
-                                           scene.depth))
-        rec.runup_particle.append(diagnostics.runup_particle(face, state.x, state.z, state.kind,
-                                                             scene.dr, scene.h, scene.depth))
+    rec.crest_elevation.append(m.crest_elevation)
+    rec.crest_x.append(m.crest_x)
+    if layout.face is not None:
+        rec.runup.append(m.runup)
+        rec.runup_particle.append(m.runup_particle)
 
 
 def _snapshot(rec: Record, t, state):
@@ -166,7 +159,7 @@ class Simulation:
         self.wall_before = wall_before  # wall time spent before a restart [s]
         self.flume = build_flume(scene)
         self.c = constants_for(scene, state.mass)
-        self.gauges = crest_gauges(self.flume)
+        self.gauges = diagnostics.gauge_layout(self.flume, scene.h)
         self.face = self.flume.runup_face()
         self.out_times = output_times(scene)
         self.speed_limit = 10.0 * theory.celerity(scene.amplitude, scene.depth, scene.gravity)
@@ -179,7 +172,7 @@ class Simulation:
         sim = cls(scene, state, Record(), Workspace())
         start, index = neighbour_list(state.x, state.z, SUPPORT * sim.c.h)
         state.rho = density_summation(state.x, state.z, start, index, sim.c.mass, sim.c.h)
-        _measure(sim.rec, 0.0, state, sim.flume, scene, sim.gauges, sim.face)
+        _measure(sim.rec, 0.0, state, sim.gauges)
         while sim.snaps and sim.snaps[0] <= 0.0:
             _snapshot(sim.rec, sim.snaps.pop(0), state)
         sim.rec.status = "completed"
@@ -325,8 +318,7 @@ class Outputs:
 
     def __call__(self, sim: Simulation, dt: float):
         while sim.next_out < len(sim.out_times) and sim.t >= sim.out_times[sim.next_out] - 0.5 * dt:
-            _measure(sim.rec, float(sim.out_times[sim.next_out]), sim.state, sim.flume, sim.scene,
-                     sim.gauges, sim.face)
+            _measure(sim.rec, float(sim.out_times[sim.next_out]), sim.state, sim.gauges)
             sim.next_out += 1
 
 

@@ -3,7 +3,6 @@ algebraic-multigrid iteration count that does not grow as the spacing shrinks.""
 import numpy as np
 import pytest
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 from isph import ppe, scene_from_dict
 from isph.kernels import SUPPORT
