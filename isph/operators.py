@@ -192,14 +192,17 @@ def corrected_pressure_gradient(x, z, p, rho, kind, parent, free_surface, start,
 
 
 @parallel
-def wet_walls(kind, start, index):
-    """True for particles with at least one FLUID neighbour (used for WALL particles: a wet wall
-    particle is an unknown of the PPE, a dry one is held at P = 0)."""
+def wet_walls(x, z, kind, start, index, radius):
+    """True for particles with at least one FLUID particle closer than ``radius`` [m] (used
+    for WALL particles: a wet wall particle is an unknown of the PPE, a dry one is held at
+    P = 0). The neighbour list may hold farther pairs; they do not count."""
     n = kind.shape[0]
+    r2 = radius * radius
     out = np.zeros(n, dtype=np.bool_)
     for i in prange(n):
         for k in range(start[i], start[i + 1]):
-            if kind[index[k]] == FLUID:
+            j = index[k]
+            if kind[j] == FLUID and (x[i] - x[j]) ** 2 + (z[i] - z[j]) ** 2 < r2:
                 out[i] = True
                 break
     return out

@@ -31,6 +31,9 @@ from .operators import (FLUID, WALL, corrected_pressure_gradient, density_summat
 from .scenes import Flume, Particles
 
 
+SKIN_SAFETY = 1.1  # margin on the skin of the step's neighbour list
+
+
 @dataclass(frozen=True)
 class Constants:
     """Physical and numerical constants of a run (SI units)."""
@@ -66,6 +69,7 @@ class Workspace:
     def __init__(self):
         self.ppe = None
         self.clock = StageClock()
+        self.n_rebuilt = 0  # steps whose u* outran the neighbour list's skin
 
 
 class StageClock:
@@ -106,8 +110,15 @@ def advance(state: Particles, c: Constants, dt: float, flume: Flume,
     clock = work.clock
     clock.start()
 
-    # 0. Neighbours at r^n.
-    start, index = neighbour_list(x, z, radius, c.dr)
+    # 0. One neighbour list for the whole step: the pairs closer than 2h + skin at r^n. The
+    #    prediction moves a particle by |u*| dt, so a pair closes in by at most twice the
+    #    largest of those: with skin = that bound the list holds every pair within 2h at r*
+    #    too. The kernel and its gradient are zero beyond 2h, so the extra pairs add exact
+    #    zeros to every sum. Should u* outrun the bound (a strong viscous kick), the list is
+    #    found again at r*.
+    speed = float(np.sqrt(u[fluid] ** 2 + w[fluid] ** 2).max(initial=0.0)) + c.gravity * dt
+    skin = 2.0 * SKIN_SAFETY * speed * dt
+    start, index = neighbour_list(x, z, radius + skin, c.dr)
     clock.lap("neighbours")
 
     # 1. Density allocation, Eq. 4: rho^0 from the positions at the start of the step.
@@ -127,8 +138,13 @@ def advance(state: Particles, c: Constants, dt: float, flume: Flume,
     z_star = z + w_star * dt
     clock.lap("prediction")
 
-    # 3. Intermediate density, Eq. 8, at r* (neighbours found again there).
-    start_s, index_s = neighbour_list(x_star, z_star, radius, c.dr)
+    # 3. Intermediate density, Eq. 8, at r*.
+    moved = float(np.sqrt(u_star ** 2 + w_star ** 2).max(initial=0.0)) * dt
+    if 2.0 * moved <= skin:
+        start_s, index_s = start, index
+    else:
+        start_s, index_s = neighbour_list(x_star, z_star, radius, c.dr)
+        work.n_rebuilt += 1
     clock.lap("neighbours")
     rho_star = density_summation(x_star, z_star, start_s, index_s, c.mass, c.h)
     rho_star_pair = np.where(fluid, rho_star, c.rho_ref)
@@ -138,7 +154,8 @@ def advance(state: Particles, c: Constants, dt: float, flume: Flume,
     #    stays in the PPE even under a thin film, whose push into the wall only its pressure
     #    can stop.
     free_surface = np.where(fluid, rho_star < c.beta * c.rho_ref,
-                            (kind == WALL) & ~wet_walls(kind, start_s, index_s))
+                            (kind == WALL) & ~wet_walls(x_star, z_star, kind, start_s, index_s,
+                                                        radius))
 
     # 5. Pressure Poisson equation, Eq. 11 with the Laplacian of Eq. 17, at r*.
     coeff = laplacian_coefficients(x_star, z_star, rho_star_pair, start_s, index_s, c.mass,

@@ -29,7 +29,8 @@ def system_of(dr, structure="1:1", depth=0.2):
     rho_star = density_summation(xs, zs, start, index, c.mass, c.h)
     pair = np.where(fluid, rho_star, c.rho_ref)
     prescribed = np.where(fluid, rho_star < c.beta * c.rho_ref,
-                          (state.kind == WALL) & ~wet_walls(state.kind, start, index))
+                          (state.kind == WALL) & ~wet_walls(xs, zs, state.kind, start, index,
+                                                               SUPPORT * c.h))
     coeff = laplacian_coefficients(xs, zs, pair, start, index, c.mass, c.h, c.eta)
     return (state.kind, state.parent, prescribed, start, index, coeff, rho0, rho_star, dt,
             state.p)
@@ -126,3 +127,28 @@ def test_solver_round_trips_through_pickle():
     one = solver.solve(*args)
     two = clone.solve(*args)
     assert np.array_equal(one.pressure, two.pressure)
+
+
+def test_one_neighbour_list_per_step_equals_two(monkeypatch):
+    """The step's list at r^n with a skin serves r* as well: the same state as a list found
+    again at r* (skin 0), to rounding, over 30 steps of a wave against a slope."""
+    import copy
+
+    from isph import step
+
+    sc = scene_from_dict({"dr": 0.02, "depth": 0.2, "wave": {"amplitude": 0.06},
+                          "structure": "1:1", "t_end": 0.1, "dt": 0.002})
+    one, flume = build_particles(sc)
+    two = copy.deepcopy(one)
+    c = constants_for(sc, one.mass)
+    w1, w2 = step.Workspace(), step.Workspace()
+    for _ in range(30):
+        step.advance(one, c, 0.002, flume, w1)
+    monkeypatch.setattr(step, "SKIN_SAFETY", 0.0)
+    for _ in range(30):
+        step.advance(two, c, 0.002, flume, w2)
+    assert w1.n_rebuilt == 0 and w2.n_rebuilt == 30
+    scale = np.abs(one.x).max()
+    assert np.abs(one.x - two.x).max() <= 1e-9 * scale
+    assert np.abs(one.z - two.z).max() <= 1e-9 * scale
+    assert np.abs(one.p - two.p).max() <= 1e-6 * np.abs(two.p).max()
