@@ -1,5 +1,6 @@
 # Tables of the study, file names, and the solver hash that makes results go stale when isph/
 # changes.
+import functools
 import hashlib
 from pathlib import Path
 
@@ -27,10 +28,15 @@ LIBRARY = _solver_hash()
 def particles(raw_scene):
     """Number of particles (fluid, wall, dummy) of a scene, counted on its flume without
     running it: what a job's memory and runtime scale with."""
+    return _particles(yaml.safe_dump(raw_scene, sort_keys=True))
+
+
+@functools.lru_cache(maxsize=None)
+def _particles(scene_text):  # once per scene: laying the walls of dr = 0.005 m takes 1 s
     from isph import scene_from_dict
     from isph.scenes import build_flume, fluid_lattice, solid_particles
 
-    scene = scene_from_dict(raw_scene)
+    scene = scene_from_dict(yaml.safe_load(scene_text))
     flume = build_flume(scene)
     return fluid_lattice(scene, flume)[0].size + solid_particles(flume)[0].size
 
