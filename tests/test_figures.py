@@ -63,6 +63,16 @@ def test_fresh_clone_plans_no_simulation_for_a_figure(fresh_clone):
     assert jobs.get("figure") == 1 and jobs.get("total") == 1, jobs
 
 
+def test_fresh_clone_plans_no_simulation_for_the_whole_study(fresh_clone):
+    """`snakemake -n` with every gathered file committed: at most redraws, never a run."""
+    missing = [s for s in sorted(set(FIGURE_SOURCES.values()))
+               if not (fresh_clone / "results" / s).is_file()]
+    if missing:
+        pytest.skip(f"results/{', '.join(missing)} not committed yet (made by the next full run)")
+    jobs = planned_jobs(fresh_clone)
+    assert not {r: n for r, n in jobs.items() if r in SIMULATION_RULES}, jobs
+
+
 def test_fresh_clone_rerun_trigger_is_what_kept_simulations_out(fresh_clone):
     """The same dry run with Snakemake's default triggers (script mtimes included) plans the
     whole study: evidence that profiles/default's rerun-triggers are what the clone relies on."""
