@@ -1,9 +1,11 @@
-"""How loose may the PPE solve be? Run-up and crest error at relative residuals 1e-4, 1e-6 and
-1e-8 (the study's scenes: the six d = 0.2 m run-up cases of Table 2, tests 4, 5, 9, 10, 20
-and 21, and the propagation case at dr = 0.02 m), against 1e-8. Prints a table and the
-loosest tolerance that moves no run-up by more than 0.5 %.
+"""How loose may the PPE solve be? Run-up and crest error at relative residuals 1e-12 (the
+reference), 1e-10, 1e-8, 1e-6 and 1e-4 on the study's scenes (by default the six d = 0.2 m
+run-up cases of Table 2, tests 4, 5, 9, 10, 20 and 21, and the propagation case at
+dr = 0.02 m; the a/d = 0.1 cases on d = 0.4 m, tests 1, 6, 11, 14 and 17, are the most
+sensitive and take minutes each). Prints a table and the loosest tolerance that moves no
+run-up by more than 0.5 % from the reference.
 
-    python benchmarks/ppe_tolerance.py [--tests 4 5 9 10 20 21] [--out FILE]
+    python benchmarks/ppe_tolerance.py [--tests 4 5 9 10 20 21] [--tolerances ...] [--out FILE]
 """
 from __future__ import annotations
 
@@ -17,27 +19,32 @@ from isph import run_scene
 from isph.study import convergence_scene, runup_scene
 
 ROOT = Path(__file__).resolve().parents[1]
-TOLERANCES = (1e-8, 1e-6, 1e-4)
+TOLERANCES = (1e-12, 1e-10, 1e-8, 1e-6, 1e-4)
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--tests", nargs="*", type=int, default=[4, 5, 9, 10, 20, 21])
+    ap.add_argument("--tolerances", nargs="*", type=float, default=list(TOLERANCES),
+                    help="the first is the reference")
+    ap.add_argument("--propagation", action=argparse.BooleanOptionalAction, default=True)
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "ppe_tolerance.txt"))
     args = ap.parse_args()
+    tolerances = tuple(args.tolerances)
     cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
     cases = {c["test"]: c for c in cfg["runup"]["cases"]}
     lines = ["| scene | rtol | R [m] | R change | R top particle [m] | change | crest E mean | "
              "crest E max | PPE it./step | wall [s] |", "|" + " --- |" * 10]
     print("\n".join(lines), flush=True)
-    worst = {tol: 0.0 for tol in TOLERANCES}
+    worst = {tol: 0.0 for tol in tolerances}
     scenes = [(f"test {t}", runup_scene(cases[t], cfg["runup"], cfg.get("scene_defaults")))
               for t in args.tests]
-    scenes.append(("propagation 0.02", convergence_scene(0.02, cfg["convergence"],
-                                                         cfg.get("scene_defaults"))))
+    if args.propagation:
+        scenes.append(("propagation 0.02", convergence_scene(0.02, cfg["convergence"],
+                                                             cfg.get("scene_defaults"))))
     for name, sc in scenes:
         ref = None
-        for tol in TOLERANCES:
+        for tol in tolerances:
             ds = run_scene(dict(sc, ppe={"rtol": tol}), threads=1)
             a = sc["wave"]["amplitude"]
             err = np.abs(ds.crest_elevation.values[1:] - a) / a
@@ -52,10 +59,10 @@ def main():
                          f"{100 * drp:+.2f} % | {100 * err.mean():.2f} % | {100 * err.max():.2f} % | "
                          f"{float(ds.ppe_iterations.mean()):.1f} | {ds.attrs['wall_time_s']:.1f} |")
             print(lines[-1], flush=True)
-    ok = [tol for tol in TOLERANCES if worst[tol] <= 0.005]
+    ok = [tol for tol in tolerances if worst[tol] <= 0.005]
     lines.append("")
-    lines.append("largest run-up change against 1e-8: " + ", ".join(
-        f"{tol:g}: {100 * worst[tol]:.2f} %" for tol in TOLERANCES)
+    lines.append(f"largest run-up change against {tolerances[0]:g}: " + ", ".join(
+        f"{tol:g}: {100 * worst[tol]:.2f} %" for tol in tolerances)
         + f"; loosest within 0.5 %: {max(ok):g}")
     print(lines[-1])
     Path(args.out).write_text("\n".join(lines) + "\n")

@@ -70,7 +70,7 @@ KEYS = {
     "ppe.solver": ("-", " | ".join(PPE_SOLVERS), "amg",
                    "PPE solver: BiCGSTAB with an algebraic-multigrid V-cycle (amg) or a Jacobi "
                    "preconditioner (jacobi), or SuperLU (direct)"),
-    "ppe.rtol": ("-", "0 < rtol <= 1e-3", 1.0e-8, "relative residual at which the PPE solve stops"),
+    "ppe.rtol": ("-", "0 < rtol <= 1e-3", 1.0e-10, "relative residual at which the PPE solve stops"),
     "ppe.max_iter": ("-", "1 <= max_iter <= 100000", 2000, "iteration limit of the PPE solve"),
     "name": ("-", "any text", "", "a label carried into the output"),
 }
@@ -104,7 +104,7 @@ class Scene:
     free_surface_gradient: str = "doubled"
     density_relaxation: float = 0.0
     ppe_solver: str = "amg"
-    ppe_rtol: float = 1.0e-8
+    ppe_rtol: float = 1.0e-10
     ppe_max_iter: int = 2000
     name: str = ""
 
@@ -260,7 +260,7 @@ def scene_from_dict(raw: dict) -> Scene:
                          KEYS["density_relaxation"][1], lo=0, hi=1)
     ppe = _section(raw, "ppe", ("solver", "rtol", "max_iter"))
     solver = _choice("ppe.solver", ppe.get("solver", "amg"), PPE_SOLVERS)
-    rtol = _number("ppe.rtol", ppe.get("rtol", 1e-8), KEYS["ppe.rtol"][1], lo=0, hi=1e-3, lo_open=True)
+    rtol = _number("ppe.rtol", ppe.get("rtol", 1e-10), KEYS["ppe.rtol"][1], lo=0, hi=1e-3, lo_open=True)
     max_iter = ppe.get("max_iter", 2000)
     if isinstance(max_iter, bool) or not isinstance(max_iter, int) or not 1 <= max_iter <= 100000:
         _fail("ppe.max_iter", max_iter, "a whole number, 1 <= max_iter <= 100000")
