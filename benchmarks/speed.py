@@ -82,7 +82,7 @@ def _capture_stages():
 
     def simulate(*args, **kwargs):
         rec, state, flume = original(*args, **kwargs)
-        LAST_STAGES["s"] = dict(rec.stage_seconds)
+        LAST_STAGES["s"] = dict(getattr(rec, "stage_seconds", {}))  # none in older versions
         return rec, state, flume
 
     simulation.simulate = simulate
@@ -126,6 +126,7 @@ def main():
     ap.add_argument("--only", nargs="*", help="runs to make, as CASE-DR (e.g. propagation-0.01)")
     ap.add_argument("--threads", nargs="*", type=int, default=[1, 2])
     ap.add_argument("--t-end", type=float, default=None, help="shorten the runs [s]")
+    ap.add_argument("--label", default="", help="a label for the rows (e.g. the version)")
     ap.add_argument("--one", nargs=3, help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.one:
@@ -151,6 +152,8 @@ def main():
                 print(f"| {case} | {dr:g} | {threads} | failed: {out.stderr.strip().splitlines()[-1:]} |")
                 continue
             r = json.loads(out.stdout.strip().splitlines()[-1])
+            if args.label:
+                r["case"] = f"{case} ({args.label})"
             lines.append(row_text(r))
             print(lines[-1], flush=True)
             if args.pysph and case == "propagation" and threads == 1 and dr in (0.02, 0.01):
