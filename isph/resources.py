@@ -6,17 +6,18 @@ fluid is the still-water area (flat part, the wedge over a sloping structure) pl
 solitary wave's volume sqrt(16 a d^3 / 3), over dr^2; walls and dummies are three lines of
 spacing dr along every face.
 
-Memory: a fixed part for Python, Numba, scipy and xarray, plus ``BYTES_PER_PARTICLE`` for
-the step's arrays (two neighbour lists of some 20-30 neighbours each, the Eq. 17
-coefficients and the sparse PPE matrix dominate), plus the snapshots (6 float64 arrays per
+Memory: a fixed part for Python, Numba, scipy, pyamg and xarray (and the JIT compile of the
+kernels, which with an empty cache peaks near 600 MB: 580 MB measured for a 2000-particle
+run in CI), plus ``BYTES_PER_PARTICLE`` for the step's arrays (the neighbour list of some
+20-30 neighbours, the Eq. 17 coefficients, the PPE matrix and its multigrid hierarchy), plus the snapshots (6 float64 arrays per
 snapshot, held twice: in the record and in the Dataset written), plus the per-step records.
 Calibrated against the peak RSS (``resource.getrusage``) of 1:1-slope runs at a/d = 0.3 on
 one thread: 225-250 MB at 650-25 000 particles, 1.1 kB more per particle; the constants
 below are about twice that, so that the estimate errs on the high side.
 
-Time: particle-steps times a cost per particle-step that grows with the PPE iterations
-(about 2 sqrt(N) for BiCGSTAB here): 2 + 0.08 sqrt(N) us, above every measured cost in the
-README's table (3.6 us at 2000 particles, 10.8 us at 25 000).
+Time: particle-steps times a cost per particle-step that grows slowly with the PPE
+iterations: 1.5 + 0.025 sqrt(N) us, about 1.5 times the one-thread costs measured in
+``benchmarks/speed.txt`` (1.8 us at 2943 particles, 2.5 at 10 219, 4.0 at 37 887).
 """
 from __future__ import annotations
 
@@ -26,7 +27,7 @@ from dataclasses import dataclass
 
 from .parameters import Scene, SceneError
 
-BASE_BYTES = 400e6
+BASE_BYTES = 700e6
 BYTES_PER_PARTICLE = 2500.0
 BYTES_PER_STEP = 400.0        # seven per-step records, as Python floats and then arrays
 BYTES_PER_OUTPUT = 400.0
@@ -69,7 +70,7 @@ def estimate(scene: Scene) -> Estimate:
         n_snap = snapshot_count(scene) + 1  # a diverged run adds the state that failed
         memory = (BASE_BYTES + BYTES_PER_PARTICLE * n + 2.0 * n_snap * 6 * 8 * n
                   + BYTES_PER_STEP * n_steps + BYTES_PER_OUTPUT * output_times_count(scene))
-        seconds = n * n_steps * (2.0 + 0.08 * math.sqrt(n)) * 1e-6
+        seconds = n * n_steps * (1.5 + 0.025 * math.sqrt(n)) * 1e-6
     return Estimate(n, n_steps, scene.dt != "cfl", memory, seconds)
 
 

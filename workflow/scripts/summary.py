@@ -35,12 +35,12 @@ def fit_table(ru):
                     f"{float(ru.fit_standard_error[k]):.3f} | {float(ru.paper_coefficient[k]):.2f} |")
     done = ru.status.values == "completed"
     pc, pse = fit_quadratic(ru.a_over_d.values[done], ru.runup_particle_over_d.values[done])
-    rows.append(f"| the same fit to the highest-particle run-up | "
+    rows.append("| the same fit to the highest-particle run-up | "
                 + " / ".join(f"{c:.3f} ({e:.3f})" for c, e in zip(pc, pse)) + " | | |")
     hw = ru.relative_difference_hall_watts.values
     m = np.isfinite(hw)
     rows.append("")
-    rows.append(f"On the 45 degree slope, R/d differs from Hall & Watts by "
+    rows.append("On the 45 degree slope, R/d differs from Hall & Watts by "
                 + ", ".join(f"{v:+.1%} (a/d = {s:.2f})" for v, s in zip(hw[m], ru.a_over_d.values[m]))
                 + f"; {ru.attrs['n_completed']} of {ru.sizes['case']} runs completed.")
     return "\n".join(rows)
