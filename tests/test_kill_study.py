@@ -2,6 +2,7 @@
 group, as a cluster's time limit or a lost machine does) at random moments leaves no
 truncated output, and started again it redoes only what was unfinished, resuming the
 interrupted runs from their restart files."""
+import base64
 import copy
 import os
 import random
@@ -33,13 +34,31 @@ def command(work, *extra):
             str(work), "--configfile", str(work / "config.yaml"), *extra, "--", *TARGETS]
 
 
+def snakemake_incomplete(work):
+    """Outputs that Snakemake still marks as incomplete (its job had not been recorded as
+    done when it was killed): Snakemake deletes and redoes them, however whole the file."""
+    folder = work / ".snakemake" / "incomplete"
+    names = set()
+    for marker in folder.glob("*") if folder.is_dir() else []:
+        try:
+            names.add(base64.urlsafe_b64decode(marker.name.encode()).decode())
+        except ValueError:
+            continue
+    return {work / n for n in names}
+
+
 def outputs_are_whole(work):
-    """Every .nc present opens and holds a finished run; returns {path: mtime}."""
+    """Every .nc present opens and holds a finished run; returns {path: mtime} of those that
+    Snakemake counts as finished. A kill in the moment between a run's atomic rename and
+    Snakemake's record of its job leaves a whole file that Snakemake rightly redoes (the job
+    had not ended); such a file is whole but not counted as finished."""
     seen = {}
+    incomplete = snakemake_incomplete(work)
     for path in (work / "results" / "runs").rglob("*.nc"):
         ds = read_netcdf(path)
         assert ds.attrs["status"] == "completed" and ds.sizes["step"] == STEPS, path
-        seen[path] = path.stat().st_mtime_ns
+        if path not in incomplete:
+            seen[path] = path.stat().st_mtime_ns
     return seen
 
 
@@ -67,7 +86,10 @@ def test_killed_study_redoes_only_what_was_unfinished(tmp_path):
         for path, mtime in done.items():  # what was finished stays as it was
             assert now[path] == mtime, f"{path} was redone"
         done = now
-        interrupted |= {p.with_name(p.name[:-len(".restart")]) for p in work.rglob("*.restart")}
+        # runs caught mid-way by this kill: the last kill's must resume in the final run (an
+        # earlier one may have been finished, or started over from a removed restart, since)
+        last_interrupted = {p.with_name(p.name[:-len(".restart")]) for p in work.rglob("*.restart")}
+        interrupted |= last_interrupted
         # a killed Snakemake leaves its lock behind: the one step a user adds (README)
         unlock = subprocess.run(command(work, "--unlock"), cwd=ROOT, capture_output=True,
                                 text=True, timeout=120)
@@ -79,7 +101,7 @@ def test_killed_study_redoes_only_what_was_unfinished(tmp_path):
     assert set(now) == {work / t for t in TARGETS}
     for path, mtime in done.items():
         assert now[path] == mtime, f"{path} was finished before the last kill but redone"
-    for path in interrupted - set(done):
+    for path in last_interrupted - set(done):
         log = work / "results" / "logs" / path.parent.name / (path.stem + ".log")
         assert "resuming from" in log.read_text(), f"{path} started over instead of resuming"
     assert not list(work.rglob("*.restart")) and not list(work.rglob(".*.part"))
