@@ -106,46 +106,14 @@ def _phi_at(px, pz, x, z, is_fluid, vol, h, xmin, zmin, size, ncx, ncz, cell_sta
     return vol * fl / free
 
 
-@parallel
-def fluid_fraction(px, pz, x, z, is_fluid, vol, h):
-    """phi at the points (px, pz) [-]; see the module docstring."""
-    size = 2.0 * h
-    xmin, zmin, ncx, ncz, cell_start, order = build_cells(x, z, size)
-    out = np.empty(px.shape[0])
-    for k in prange(px.shape[0]):
-        out[k] = _phi_at(px[k], pz[k], x, z, is_fluid, vol, h, xmin, zmin, size, ncx, ncz,
-                         cell_start, order)
-    return out
-
-
-@parallel
-def _surface_levels(gx, z_hi, z_lo, step, x, z, is_fluid, vol, h):
-    size = 2.0 * h
-    xmin, zmin, ncx, ncz, cell_start, order = build_cells(x, z, size)
-    out = np.full(gx.shape[0], np.nan)
-    for k in prange(gx.shape[0]):
-        prev_z = z_hi
-        prev_phi = _phi_at(gx[k], prev_z, x, z, is_fluid, vol, h, xmin, zmin, size, ncx, ncz,
-                           cell_start, order)
-        zc = z_hi - step
-        while zc >= z_lo:
-            phi = _phi_at(gx[k], zc, x, z, is_fluid, vol, h, xmin, zmin, size, ncx, ncz,
-                          cell_start, order)
-            if phi >= 0.5:
-                out[k] = zc + (phi - 0.5) / (phi - prev_phi) * (prev_z - zc) if phi > prev_phi else zc
-                break
-            prev_z = zc
-            prev_phi = phi
-            zc -= step
-    return out
-
-
 def surface_elevation(gauge_x, x, z, kind, dr, h, depth):
     """Free-surface elevation above still water [m] at each gauge x [m] (NaN where dry)."""
     is_fluid = kind == FLUID
     z_hi = float(z[is_fluid].max()) + 2.0 * h
-    return _surface_levels(np.asarray(gauge_x, float), z_hi, 0.0, dr / 8.0, x, z, is_fluid,
-                           dr * dr, h) - depth
+    size = 2.0 * h
+    xmin, zmin, ncx, ncz, cell_start, order = build_cells(x, z, size)
+    return _levels_on_grid(np.asarray(gauge_x, float), z_hi, 0.0, dr / 8.0, x, z, is_fluid,
+                           dr * dr, h, xmin, zmin, size, ncx, ncz, cell_start, order) - depth
 
 
 @parallel
@@ -162,7 +130,7 @@ def _phi_on_grid(px, pz, x, z, is_fluid, vol, h, xmin, zmin, size, ncx, ncz, cel
 def _levels_on_grid(gx, z_hi, z_lo, step, x, z, is_fluid, vol, h, xmin, zmin, size, ncx, ncz,
                     cell_start, order):
     """Highest z [m] where phi crosses 1/2 at each gauge x (NaN where dry), stepping down from
-    z_hi by ``step`` and interpolating linearly; as :func:`_surface_levels` on a given grid."""
+    z_hi by ``step`` and interpolating linearly, on a cell grid already built over (x, z)."""
     out = np.full(gx.shape[0], np.nan)
     for k in prange(gx.shape[0]):
         prev_z = z_hi

@@ -1,4 +1,4 @@
-"""Cell-linked-list neighbour search (counting sort), rebuilt every step.
+"""Cell-linked-list neighbour search (counting sort), one build per step.
 
 The result is a compressed list: the neighbours of particle i are
 ``index[start[i]:start[i + 1]]``, every j != i with |r_i - r_j| < radius. Order within a
@@ -50,48 +50,11 @@ def build_cells(x, z, size):
 
 
 @parallel
-def _count(x, z, radius2, xmin, zmin, size, ncx, ncz, cell_start, order):
-    n = x.shape[0]
-    counts = np.zeros(n, dtype=np.int64)
-    for i in prange(n):
-        cx, cz = _cell_of(x[i], z[i], xmin, zmin, size, ncx, ncz)
-        k = 0
-        for bz in range(max(cz - 1, 0), min(cz + 2, ncz)):
-            for bx in range(max(cx - 1, 0), min(cx + 2, ncx)):
-                c = bx + ncx * bz
-                for s in range(cell_start[c], cell_start[c + 1]):
-                    j = order[s]
-                    dx = x[i] - x[j]
-                    dz = z[i] - z[j]
-                    if j != i and dx * dx + dz * dz < radius2:
-                        k += 1
-        counts[i] = k
-    return counts
-
-
-@parallel
-def _fill(x, z, radius2, xmin, zmin, size, ncx, ncz, cell_start, order, start, index):
-    n = x.shape[0]
-    for i in prange(n):
-        cx, cz = _cell_of(x[i], z[i], xmin, zmin, size, ncx, ncz)
-        k = start[i]
-        for bz in range(max(cz - 1, 0), min(cz + 2, ncz)):
-            for bx in range(max(cx - 1, 0), min(cx + 2, ncx)):
-                c = bx + ncx * bz
-                for s in range(cell_start[c], cell_start[c + 1]):
-                    j = order[s]
-                    dx = x[i] - x[j]
-                    dz = z[i] - z[j]
-                    if j != i and dx * dx + dz * dz < radius2:
-                        index[k] = j
-                        k += 1
-
-
-@parallel
 def _fill_capped(x, z, radius2, xmin, zmin, size, ncx, ncz, cell_start, order, cap, slots,
                  counts):
-    """One pass: the neighbours of i into slots[i*cap : i*cap + counts[i]]. A particle with
-    more than ``cap`` has its count right but its slots incomplete (the caller checks)."""
+    """The neighbours of i into slots[i*cap : i*cap + counts[i]], in cell order, then by
+    particle number. A particle with more than ``cap`` has its count right but its slots
+    incomplete (the caller checks)."""
     n = x.shape[0]
     for i in prange(n):
         cx, cz = _cell_of(x[i], z[i], xmin, zmin, size, ncx, ncz)
@@ -122,27 +85,25 @@ def _compact(slots, cap, start, index):
 def neighbour_list(x, z, radius, spacing=None):
     """All pairs closer than ``radius`` [m]; returns (start, index) as described above.
 
-    With the particle ``spacing`` [m] given, the list is found in one pass over the cells with
-    room for twice the neighbours of a particle of the initial lattice (and in the two-pass
-    way, count then fill, for any particle that has more)."""
+    One pass over the cells, with room for twice the neighbours of a particle of the initial
+    lattice of ``spacing`` [m] (32 when no spacing is given); should any particle have more,
+    the pass is made again with room for the most any has."""
     x = np.ascontiguousarray(x, dtype=np.float64)
     z = np.ascontiguousarray(z, dtype=np.float64)
+    n = x.shape[0]
     xmin, zmin, ncx, ncz, cell_start, order = build_cells(x, z, radius)
-    if spacing is not None:
-        cap = int(2.0 * math.pi * (radius / spacing) ** 2) + 8
-        slots = np.empty(x.shape[0] * cap, dtype=np.int64)
-        counts = np.empty(x.shape[0], dtype=np.int64)
+    cap = 32 if spacing is None else int(2.0 * math.pi * (radius / spacing) ** 2) + 8
+    counts = np.empty(n, dtype=np.int64)
+    while True:
+        slots = np.empty(n * cap, dtype=np.int64)
         _fill_capped(x, z, radius * radius, xmin, zmin, radius, ncx, ncz, cell_start, order,
                      cap, slots, counts)
-        if counts.max(initial=0) <= cap:
-            start = np.zeros(x.shape[0] + 1, dtype=np.int64)
-            np.cumsum(counts, out=start[1:])
-            index = np.empty(start[-1], dtype=np.int64)
-            _compact(slots, cap, start, index)
-            return start, index
-    counts = _count(x, z, radius * radius, xmin, zmin, radius, ncx, ncz, cell_start, order)
-    start = np.zeros(x.shape[0] + 1, dtype=np.int64)
+        most = int(counts.max(initial=0))
+        if most <= cap:
+            break
+        cap = most
+    start = np.zeros(n + 1, dtype=np.int64)
     np.cumsum(counts, out=start[1:])
     index = np.empty(start[-1], dtype=np.int64)
-    _fill(x, z, radius * radius, xmin, zmin, radius, ncx, ncz, cell_start, order, start, index)
+    _compact(slots, cap, start, index)
     return start, index

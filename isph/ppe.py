@@ -145,22 +145,34 @@ def assemble(kind, parent, prescribed, start, index, coeff, rho0, rho_star, dt, 
 PARALLEL_ROWS = 4096
 
 
+@serial
+def _row_product(indptr, cols, vals, x, i):
+    """(A x)_i."""
+    s = 0.0
+    for k in range(indptr[i], indptr[i + 1]):
+        s += vals[k] * x[cols[k]]
+    return s
+
+
+@serial
+def _row_residual(indptr, cols, vals, x, b, i):
+    """(b - A x)_i."""
+    s = b[i]
+    for k in range(indptr[i], indptr[i + 1]):
+        s -= vals[k] * x[cols[k]]
+    return s
+
+
 @parallel
 def _matvec_p(indptr, cols, vals, x, out):
     for i in prange(indptr.shape[0] - 1):
-        s = 0.0
-        for k in range(indptr[i], indptr[i + 1]):
-            s += vals[k] * x[cols[k]]
-        out[i] = s
+        out[i] = _row_product(indptr, cols, vals, x, i)
 
 
 @serial
 def _matvec_s(indptr, cols, vals, x, out):
     for i in range(indptr.shape[0] - 1):
-        s = 0.0
-        for k in range(indptr[i], indptr[i + 1]):
-            s += vals[k] * x[cols[k]]
-        out[i] = s
+        out[i] = _row_product(indptr, cols, vals, x, i)
 
 
 @serial
@@ -175,19 +187,13 @@ def _matvec(indptr, cols, vals, x, out, par):
 @parallel
 def _residual_p(indptr, cols, vals, x, b, out):
     for i in prange(indptr.shape[0] - 1):
-        s = b[i]
-        for k in range(indptr[i], indptr[i + 1]):
-            s -= vals[k] * x[cols[k]]
-        out[i] = s
+        out[i] = _row_residual(indptr, cols, vals, x, b, i)
 
 
 @serial
 def _residual_s(indptr, cols, vals, x, b, out):
     for i in range(indptr.shape[0] - 1):
-        s = b[i]
-        for k in range(indptr[i], indptr[i + 1]):
-            s -= vals[k] * x[cols[k]]
-        out[i] = s
+        out[i] = _row_residual(indptr, cols, vals, x, b, i)
 
 
 @serial
@@ -199,30 +205,31 @@ def _residual(indptr, cols, vals, x, b, out, par):
         _residual_s(indptr, cols, vals, x, b, out)
 
 
+@serial
+def _block_sum(a, b, blk):
+    s = 0.0
+    for i in range(blk * _BLOCK, min(a.shape[0], (blk + 1) * _BLOCK)):
+        s += a[i] * b[i]
+    return s
+
+
 @parallel
 def _block_sums_p(a, b, part):
-    n = a.shape[0]
     for blk in prange(part.shape[0]):
-        s = 0.0
-        for i in range(blk * _BLOCK, min(n, (blk + 1) * _BLOCK)):
-            s += a[i] * b[i]
-        part[blk] = s
+        part[blk] = _block_sum(a, b, blk)
 
 
 @serial
 def _block_sums_s(a, b, part):
-    n = a.shape[0]
     for blk in range(part.shape[0]):
-        s = 0.0
-        for i in range(blk * _BLOCK, min(n, (blk + 1) * _BLOCK)):
-            s += a[i] * b[i]
-        part[blk] = s
+        part[blk] = _block_sum(a, b, blk)
 
 
 @serial
-def _dot(a, b, par):
-    """a . b, summed in fixed blocks (the same bits on any thread count)."""
-    part = np.empty((a.shape[0] + _BLOCK - 1) // _BLOCK)
+def _dot(a, b, part, par):
+    """a . b, summed in fixed blocks (the same bits on any thread count); ``part`` is room
+    for the block sums (at least len(a) / _BLOCK, rounded up)."""
+    part = part[:(a.shape[0] + _BLOCK - 1) // _BLOCK]
     if par and a.shape[0] > PARALLEL_ROWS:
         _block_sums_p(a, b, part)
     else:
@@ -231,6 +238,12 @@ def _dot(a, b, par):
     for blk in range(part.shape[0]):
         total += part[blk]
     return total
+
+
+@serial
+def _block_room(n):
+    """Room for the block sums of :func:`_dot` over n values."""
+    return np.empty(max((n + _BLOCK - 1) // _BLOCK, 1))
 
 
 @serial
@@ -247,19 +260,13 @@ def _inverse_diagonal(indptr, cols, vals):
 @parallel
 def _jacobi_sweep_p(indptr, cols, vals, inv_diag, omega, b, x, out):
     for i in prange(indptr.shape[0] - 1):
-        s = b[i]
-        for k in range(indptr[i], indptr[i + 1]):
-            s -= vals[k] * x[cols[k]]
-        out[i] = x[i] + omega * inv_diag[i] * s
+        out[i] = x[i] + omega * inv_diag[i] * _row_residual(indptr, cols, vals, x, b, i)
 
 
 @serial
 def _jacobi_sweep_s(indptr, cols, vals, inv_diag, omega, b, x, out):
     for i in range(indptr.shape[0] - 1):
-        s = b[i]
-        for k in range(indptr[i], indptr[i + 1]):
-            s -= vals[k] * x[cols[k]]
-        out[i] = x[i] + omega * inv_diag[i] * s
+        out[i] = x[i] + omega * inv_diag[i] * _row_residual(indptr, cols, vals, x, b, i)
 
 
 @serial
@@ -289,6 +296,20 @@ def _level(ptr_all, ip_off, d_off, level):
 
 
 @serial
+def _level_system(lev, a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0, x0, a_ptr, a_cols, a_vals,
+                  a_ip, a_d, inv_diag, v_off, xs, bs):
+    """(indptr, cols, vals, inverse diagonal, right-hand side, solution) of level ``lev``:
+    the current matrix and the cycle's own vectors on level 0, the hierarchy's on the others."""
+    if lev == 0:
+        return a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0, x0
+    ptr, off = _level(a_ptr, a_ip, a_d, lev)
+    nnz = ptr[ptr.shape[0] - 1]
+    lo, hi = v_off[lev], v_off[lev + 1]
+    return (ptr, a_cols[off:off + nnz], a_vals[off:off + nnz], inv_diag[lo:hi], bs[lo:hi],
+            xs[lo:hi])
+
+
+@serial
 def _vcycle(a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0, x0,
             a_ptr, a_cols, a_vals, a_ip, a_d, inv_diag, v_off,
             p_ptr, p_cols, p_vals, p_ip, p_d,
@@ -300,16 +321,9 @@ def _vcycle(a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0, x0,
             x0[i] = a0_inv_diag[i] * b0[i]
         return
     for lev in range(n_levels - 1):
-        if lev == 0:
-            ptr, cl, vl, dg, b, x = a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0, x0
-        else:
-            ptr, off = _level(a_ptr, a_ip, a_d, lev)
-            m = ptr.shape[0] - 1
-            cl = a_cols[off:off + ptr[m]]
-            vl = a_vals[off:off + ptr[m]]
-            dg = inv_diag[v_off[lev]:v_off[lev + 1]]
-            b = bs[v_off[lev]:v_off[lev + 1]]
-            x = xs[v_off[lev]:v_off[lev + 1]]
+        ptr, cl, vl, dg, b, x = _level_system(lev, a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0,
+                                              x0, a_ptr, a_cols, a_vals, a_ip, a_d, inv_diag,
+                                              v_off, xs, bs)
         t = ts[v_off[lev]:v_off[lev + 1]]
         for i in range(x.shape[0]):
             x[i] = omega * dg[i] * b[i]   # first sweep from x = 0
@@ -331,16 +345,9 @@ def _vcycle(a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0, x0,
             s += coarse_inv[i, j] * bc[j]
         xc[i] = s
     for lev in range(n_levels - 2, -1, -1):
-        if lev == 0:
-            ptr, cl, vl, dg, b, x = a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0, x0
-        else:
-            ptr, off = _level(a_ptr, a_ip, a_d, lev)
-            m = ptr.shape[0] - 1
-            cl = a_cols[off:off + ptr[m]]
-            vl = a_vals[off:off + ptr[m]]
-            dg = inv_diag[v_off[lev]:v_off[lev + 1]]
-            b = bs[v_off[lev]:v_off[lev + 1]]
-            x = xs[v_off[lev]:v_off[lev + 1]]
+        ptr, cl, vl, dg, b, x = _level_system(lev, a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0,
+                                              x0, a_ptr, a_cols, a_vals, a_ip, a_d, inv_diag,
+                                              v_off, xs, bs)
         t = ts[v_off[lev]:v_off[lev + 1]]
         pp, po = _level(p_ptr, p_ip, p_d, lev)
         npr = pp.shape[0] - 1
@@ -361,7 +368,8 @@ def _bicgstab(indptr, cols, vals, inv_diag, b, x, rtol, max_iter,
     """Preconditioned BiCGSTAB (van der Vorst 1992) on A x = b from the guess in ``x``
     (updated in place). Returns (iterations, relative residual ||b - A x|| / ||b||)."""
     n = b.shape[0]
-    bnorm = math.sqrt(_dot(b, b, par))
+    part = _block_room(n)
+    bnorm = math.sqrt(_dot(b, b, part, par))
     if bnorm == 0.0:
         x[:] = 0.0
         return 0, 0.0
@@ -371,7 +379,7 @@ def _bicgstab(indptr, cols, vals, inv_diag, b, x, rtol, max_iter,
     ts = np.zeros(nv)
     r = np.empty(n)
     _residual(indptr, cols, vals, x, b, r, par)
-    rnorm = math.sqrt(_dot(r, r, par))
+    rnorm = math.sqrt(_dot(r, r, part, par))
     if rnorm <= rtol * bnorm:
         return 0, rnorm / bnorm
     rhat = r.copy()
@@ -387,7 +395,7 @@ def _bicgstab(indptr, cols, vals, inv_diag, b, x, rtol, max_iter,
     it = 0
     while it < max_iter:
         it += 1
-        rho_new = _dot(rhat, r, par)
+        rho_new = _dot(rhat, r, part, par)
         if rho_new == 0.0 or omega == 0.0 or not math.isfinite(rho_new):
             break  # breakdown: report what was reached
         beta = (rho_new / rho) * (alpha / omega)
@@ -398,13 +406,13 @@ def _bicgstab(indptr, cols, vals, inv_diag, b, x, rtol, max_iter,
                 lev_inv_diag, v_off, p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr, r_cols, r_vals,
                 r_ip, r_d, coarse_inv, n_levels, xs, bs, ts, pre, post, damping, par)
         _matvec(indptr, cols, vals, phat, v, par)
-        den = _dot(rhat, v, par)
+        den = _dot(rhat, v, part, par)
         if den == 0.0 or not math.isfinite(den):
             break
         alpha = rho / den
         for i in range(n):
             s[i] = r[i] - alpha * v[i]
-        snorm = math.sqrt(_dot(s, s, par))
+        snorm = math.sqrt(_dot(s, s, part, par))
         if snorm <= rtol * bnorm:
             for i in range(n):
                 x[i] += alpha * phat[i]
@@ -415,17 +423,17 @@ def _bicgstab(indptr, cols, vals, inv_diag, b, x, rtol, max_iter,
                 lev_inv_diag, v_off, p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr, r_cols, r_vals,
                 r_ip, r_d, coarse_inv, n_levels, xs, bs, ts, pre, post, damping, par)
         _matvec(indptr, cols, vals, shat, t, par)
-        tt = _dot(t, t, par)
-        omega = _dot(t, s, par) / tt if tt > 0.0 else 0.0
+        tt = _dot(t, t, part, par)
+        omega = _dot(t, s, part, par) / tt if tt > 0.0 else 0.0
         for i in range(n):
             x[i] += alpha * phat[i] + omega * shat[i]
             r[i] = s[i] - omega * t[i]
-        rnorm = math.sqrt(_dot(r, r, par))
+        rnorm = math.sqrt(_dot(r, r, part, par))
         if rnorm <= rtol * bnorm:
             break
     # the true residual, not the recurrence's
     _residual(indptr, cols, vals, x, b, r, par)
-    return it, math.sqrt(_dot(r, r, par)) / bnorm
+    return it, math.sqrt(_dot(r, r, part, par)) / bnorm
 
 
 # ------------------------------------------------------------------------------------------
@@ -545,8 +553,10 @@ class PressureSolver:
             x = spla.spsolve(a.tocsc(), rhs)
             r = np.empty(n_rows)
             _residual(indptr, cols, vals, x, rhs, r, False)
-            bnorm = math.sqrt(_dot(rhs, rhs, False))
-            iterations, residual = 0, (math.sqrt(_dot(r, r, False)) / bnorm if bnorm > 0 else 0.0)
+            part = _block_room(n_rows)
+            bnorm = math.sqrt(_dot(rhs, rhs, part, False))
+            iterations, residual = 0, (math.sqrt(_dot(r, r, part, False)) / bnorm
+                                       if bnorm > 0 else 0.0)
         else:
             stale = (self.hierarchy is None or self.age >= self.max_age
                      or (self.base_iterations is not None and self.method == "amg"

@@ -47,10 +47,10 @@ def test_build_is_deterministic(rng):
 
 
 @pytest.mark.parametrize("spacing", [0.02, 0.2])
-def test_one_pass_list_equals_two_pass_list(rng, spacing):
-    """The one-pass build (room for twice a lattice particle's neighbours) gives the very
-    same list, order included, as count-then-fill; with a spacing far too large for the
-    particles (room overflows) it falls back to count-then-fill."""
+def test_list_sized_by_spacing_equals_unsized_list(rng, spacing):
+    """The build with room sized by the spacing (twice a lattice particle's neighbours) gives
+    the very same list, order included, as the build without it; with a spacing far too
+    large for the particles the room overflows and the pass is made again with more."""
     x = rng.uniform(0, 1.0, 3000)
     z = rng.uniform(0, 0.5, 3000)
     start2, index2 = neighbour_list(x, z, 0.048)
