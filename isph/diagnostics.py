@@ -304,6 +304,29 @@ def measure(x, z, kind, layout: GaugeLayout) -> Measurement:
     return Measurement(crest_elevation, crest_x, runup_level, runup_top)
 
 
+class FluidBudget(NamedTuple):
+    """The fluid's volume and energies at one time, per unit width of the 2-D flume."""
+    volume: float     # sum over fluid of m / rho [m^2]
+    kinetic: float    # sum over fluid of m (u^2 + w^2) / 2 [J/m]
+    potential: float  # sum over fluid of m g z, z above the bed z = 0 [J/m]
+
+
+def fluid_budget(z, u, w, rho, kind, mass, gravity) -> FluidBudget:
+    """Volume and energies of the fluid particles (mass ``mass`` [kg/m] each).
+
+    The volume is the sum of m / rho with rho the state's density (the kernel sum at the
+    start of a run, the step's intermediate density rho* of Eq. 8 after it); a surface
+    particle, whose kernel support is partly empty, counts for more than dr^2, so the volume
+    of still water exceeds N dr^2 by a few per cent, but its change over a run measures how
+    far the scheme compresses or expands the fluid. The potential energy is relative to the
+    bed, m g z summed (subtract its value at t = 0 for the change)."""
+    fluid = kind == FLUID
+    volume = float(np.sum(mass / rho[fluid])) if rho is not None else math.nan
+    kinetic = float(0.5 * mass * np.sum(u[fluid] ** 2 + w[fluid] ** 2))
+    potential = float(mass * gravity * np.sum(z[fluid]))
+    return FluidBudget(volume, kinetic, potential)
+
+
 def blow_up_check(x, z, u, w, p, kind, flume, speed_limit, rho=None):
     """Name of the first failed check and why, or None when the state is sound.
 

@@ -2,9 +2,9 @@
 
 Layout (the names are the contract):
 
-- ``time``: output times [s], with ``crest_elevation``, ``crest_x`` and, where there is a
-  structure, ``runup`` and ``runup_particle`` (see :mod:`isph.diagnostics` for what each
-  measures);
+- ``time``: output times [s], with ``crest_elevation``, ``crest_x``, ``fluid_volume``,
+  ``kinetic_energy``, ``potential_energy`` and, where there is a structure, ``runup`` and
+  ``runup_particle`` (see :mod:`isph.diagnostics` for what each measures);
 - ``snapshot_time`` x ``particle``: ``x``, ``z``, ``u``, ``w``, ``p``, ``rho``, and
   ``kind(particle)`` (0 fluid, 1 wall, 2 dummy);
 - ``step``: ``step_time``, ``dt``, ``ppe_iterations``, ``ppe_residual``, ``n_free_surface``,
@@ -80,6 +80,15 @@ def build_dataset(scene, flume, state, rec) -> xr.Dataset:
                                 "highest free-surface elevation above still water over the flat "
                                 "part of the flume (fluid fraction 1/2 level)"),
         "crest_x": _var(("time",), rec.crest_x, "m", "position of the crest along the flume"),
+        "fluid_volume": _var(("time",), rec.fluid_volume, "m2",
+                             "fluid volume per unit width: sum over fluid particles of mass / "
+                             "density, with the particle's kernel-summation density (rho)"),
+        "kinetic_energy": _var(("time",), rec.kinetic_energy, "J m-1",
+                               "kinetic energy of the fluid per unit width: sum of "
+                               "mass (u^2 + w^2) / 2"),
+        "potential_energy": _var(("time",), rec.potential_energy, "J m-1",
+                                 "gravitational potential energy of the fluid per unit width "
+                                 "relative to the bed z = 0: sum of mass g z"),
     }
     if flume.theta is not None:
         data["runup"] = _var(("time",), rec.runup[:n_time], "m",

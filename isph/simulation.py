@@ -39,6 +39,9 @@ class Record:
     crest_x: list = field(default_factory=list)
     runup: list = field(default_factory=list)
     runup_particle: list = field(default_factory=list)
+    fluid_volume: list = field(default_factory=list)      # [m^2] (per unit width)
+    kinetic_energy: list = field(default_factory=list)    # [J/m]
+    potential_energy: list = field(default_factory=list)  # [J/m], above the bed z = 0
     step_time: list = field(default_factory=list)
     dt: list = field(default_factory=list)
     ppe_iterations: list = field(default_factory=list)
@@ -96,12 +99,18 @@ class Progress:
         self.last, self.steps_at_last = now, n_steps
 
 
-def _measure(rec: Record, t, state, layout: diagnostics.GaugeLayout):
-    """The gauges at one output time (one cell grid for all, :func:`diagnostics.measure`)."""
+def _measure(rec: Record, t, state, layout: diagnostics.GaugeLayout, gravity: float):
+    """The gauges at one output time (one cell grid for all, :func:`diagnostics.measure`)
+    and the fluid's volume and energies (:func:`diagnostics.fluid_budget`)."""
     m = diagnostics.measure(state.x, state.z, state.kind, layout)
     rec.time.append(t)
     rec.crest_elevation.append(m.crest_elevation)
     rec.crest_x.append(m.crest_x)
+    budget = diagnostics.fluid_budget(state.z, state.u, state.w, state.rho, state.kind,
+                                      state.mass, gravity)
+    rec.fluid_volume.append(budget.volume)
+    rec.kinetic_energy.append(budget.kinetic)
+    rec.potential_energy.append(budget.potential)
     if layout.face is not None:
         rec.runup.append(m.runup)
         rec.runup_particle.append(m.runup_particle)
@@ -172,7 +181,7 @@ class Simulation:
         sim = cls(scene, state, Record(), Workspace())
         start, index = neighbour_list(state.x, state.z, SUPPORT * sim.c.h)
         state.rho = density_summation(state.x, state.z, start, index, sim.c.mass, sim.c.h)
-        _measure(sim.rec, 0.0, state, sim.gauges)
+        _measure(sim.rec, 0.0, state, sim.gauges, scene.gravity)
         while sim.snaps and sim.snaps[0] <= 0.0:
             _snapshot(sim.rec, sim.snaps.pop(0), state)
         sim.rec.status = "completed"
@@ -318,7 +327,8 @@ class Outputs:
 
     def __call__(self, sim: Simulation, dt: float):
         while sim.next_out < len(sim.out_times) and sim.t >= sim.out_times[sim.next_out] - 0.5 * dt:
-            _measure(sim.rec, float(sim.out_times[sim.next_out]), sim.state, sim.gauges)
+            _measure(sim.rec, float(sim.out_times[sim.next_out]), sim.state, sim.gauges,
+                     sim.scene.gravity)
             sim.next_out += 1
 
 
