@@ -17,6 +17,7 @@ from .theory import SOLITARY_LIMIT
 
 STRUCTURES = ("1:1", "2:1", "4:1", "8:1", "vertical", "none")
 VELOCITY_PROFILES = ("paper", "steady")
+WAVE_THEORIES = ("first_order", "grimshaw")
 PPE_SOLVERS = ("amg", "jacobi", "direct")
 SURFACE_GRADIENTS = ("doubled", "corrected")
 STOPS = ("t_end", "receded")
@@ -35,6 +36,10 @@ KEYS = {
                        "solitary-wave amplitude a; 0 (or no `wave`) is still water"),
     "wave.velocity": ("-", "paper | steady", "paper",
                       "initial velocity: Eq. 22 u = eta sqrt(g/d) (paper) or u = c eta/(d+eta) (steady)"),
+    "wave.theory": ("-", " | ".join(WAVE_THEORIES), "first_order",
+                    "initial wave: Eq. 21 surface, velocity by wave.velocity, hydrostatic pressure "
+                    "(first_order), or Grimshaw's (1971) third-order surface, u, w and pressure "
+                    "(grimshaw, not the paper's; wave.velocity then stays paper)"),
     "wave.tail": ("-", "0.001 <= tail <= 0.1", 0.01,
                   "the flume rule's tail: where eta has fallen to this fraction of a (see README)"),
     "wave.crest_x": ("m", "auto | 0 < crest_x < flume length", "auto",
@@ -86,6 +91,7 @@ class Scene:
     dt: float | str
     amplitude: float = 0.0
     velocity: str = "paper"
+    theory: str = "first_order"
     tail: float = 0.01
     crest_x: float | str = "auto"
     structure_height: float | str = "auto"
@@ -122,7 +128,8 @@ class Scene:
         out["snapshots"] = list(d["snapshots"])
         out["snapshot_interval"] = d["snapshot_interval"]
         out["stop"] = d["stop"]
-        out["wave"] = {"amplitude": d["amplitude"], "velocity": d["velocity"], "tail": d["tail"],
+        out["wave"] = {"amplitude": d["amplitude"], "velocity": d["velocity"], "theory": d["theory"],
+                       "tail": d["tail"],
                        "crest_x": d["crest_x"]}
         out["ppe"] = {"solver": d["ppe_solver"], "rtol": d["ppe_rtol"], "max_iter": d["ppe_max_iter"]}
         return out
@@ -207,12 +214,16 @@ def scene_from_dict(raw: dict) -> Scene:
 
     depth = _number("depth", raw["depth"], KEYS["depth"][1], lo=0, hi=100, lo_open=True)
     dr = _number("dr", raw["dr"], f"0 < dr <= depth/4 = {depth / 4:g}", lo=0, hi=depth / 4, lo_open=True)
-    wave = _section(raw, "wave", ("amplitude", "velocity", "tail", "crest_x"))
+    wave = _section(raw, "wave", ("amplitude", "velocity", "theory", "tail", "crest_x"))
     amp_max = SOLITARY_LIMIT * depth
     amplitude = _number("wave.amplitude", wave.get("amplitude", 0.0),
                         f"0 <= amplitude <= {SOLITARY_LIMIT} * depth = {amp_max:g} (solitary-wave limit)",
                         lo=0, hi=amp_max)
     velocity = _choice("wave.velocity", wave.get("velocity", "paper"), VELOCITY_PROFILES)
+    theory = _choice("wave.theory", wave.get("theory", "first_order"), WAVE_THEORIES)
+    if theory == "grimshaw" and velocity != "paper":
+        _fail("wave.velocity", velocity, "only with wave.theory: first_order; wave.theory: grimshaw "
+              "sets its own velocity (leave wave.velocity out)")
     crest_x = _auto_or_number("wave.crest_x", wave.get("crest_x", "auto"), "auto or crest_x > 0", 0)
     tail = _number("wave.tail", wave.get("tail", 0.01), KEYS["wave.tail"][1], lo=0.001, hi=0.1)
     structure = raw["structure"]
@@ -268,7 +279,7 @@ def scene_from_dict(raw: dict) -> Scene:
     if not isinstance(name, str):
         _fail("name", name, "a text label")
     return Scene(dr=dr, depth=depth, structure=structure, t_end=t_end, dt=dt, amplitude=amplitude,
-                 velocity=velocity, crest_x=crest_x, structure_height=structure_height,
+                 velocity=velocity, theory=theory, crest_x=crest_x, structure_height=structure_height,
                  flume_length=flume_length, cfl=cfl, dt_max=dt_max, snapshots=snapshots,
                  snapshot_interval=snapshot_interval, stop=stop, tail=tail,
                  output_interval=output_interval, beta=beta, h_over_dr=h_over_dr,

@@ -130,10 +130,27 @@ def _round_up(value, dr):
     return math.ceil(value / dr - 1e-9) * dr
 
 
+def wave_tail_length(scene: Scene) -> float:
+    """The flume rule's tail length [m] measured on the scene's own initial profile: Eq. 21's
+    sech^2, or Grimshaw's third-order surface (wave.theory: grimshaw, about 12 % longer at
+    a/d = 0.3: its shape factor is smaller)."""
+    if scene.theory == "grimshaw":
+        return theory.grimshaw_tail_length(scene.amplitude, scene.depth, scene.tail)
+    return theory.tail_length(scene.amplitude, scene.depth, scene.tail)
+
+
+def wave_celerity(scene: Scene) -> float:
+    """Celerity of the scene's initial wave [m/s]: sqrt(g (d + a)), or Grimshaw's third-order
+    celerity (wave.theory: grimshaw)."""
+    if scene.theory == "grimshaw":
+        return theory.grimshaw_celerity(scene.amplitude, scene.depth, scene.gravity)
+    return theory.celerity(scene.amplitude, scene.depth, scene.gravity)
+
+
 def build_flume(scene: Scene) -> Flume:
     """Lay out the flume of a scene by the rule in the module docstring."""
     d, a, dr = scene.depth, scene.amplitude, scene.dr
-    tail = theory.tail_length(a, d, scene.tail) if a > 0 else 0.0
+    tail = wave_tail_length(scene) if a > 0 else 0.0
     if scene.crest_x == "auto":
         crest_x = _round_up(tail, dr) if a > 0 else 0.0
     else:
@@ -143,7 +160,7 @@ def build_flume(scene: Scene) -> Flume:
     elif a == 0:
         length = _round_up(10.0 * d, dr)
     elif scene.structure == "none":
-        length = _round_up(crest_x + theory.celerity(a, d, scene.gravity) * scene.t_end + tail, dr)
+        length = _round_up(crest_x + wave_celerity(scene) * scene.t_end + tail, dr)
     else:
         length = _round_up(crest_x + tail, dr)
     if a > 0 and not 0 < crest_x < length:
@@ -234,15 +251,19 @@ def fluid_lattice(scene: Scene, flume: Flume):
 
 
 def initial_surface(scene: Scene, flume: Flume, x):
-    """Initial surface elevation eta(x) above still water [m] (Eq. 21 at t = 0)."""
+    """Initial surface elevation eta(x) above still water [m] (Eq. 21 at t = 0, or Grimshaw's
+    third-order surface with wave.theory: grimshaw)."""
     if scene.amplitude == 0:
         return np.zeros_like(np.asarray(x, float))
+    if scene.theory == "grimshaw":
+        return theory.grimshaw_surface(x, scene.amplitude, scene.depth, x0=flume.crest_x)
     return theory.surface(x, 0.0, scene.amplitude, scene.depth, x0=flume.crest_x, g=scene.gravity)
 
 
 def build_particles(scene: Scene, flume: Flume | None = None) -> tuple[Particles, Flume]:
     """All particles of a scene at t = 0: lattice fluid with the initial velocity of Eq. 22 (or
-    the steady profile), walls and dummies, and a hydrostatic pressure under the local surface."""
+    the steady profile), walls and dummies, and a hydrostatic pressure under the local surface;
+    with wave.theory: grimshaw, Grimshaw's third-order u, w and pressure instead."""
     flume = flume or build_flume(scene)
     fx, fz = fluid_lattice(scene, flume)
     sx, sz, layer = solid_particles(flume)
@@ -260,6 +281,8 @@ def build_particles(scene: Scene, flume: Flume | None = None) -> tuple[Particles
     parent[dummy] = wall_idx[nearest]
 
     eta = initial_surface(scene, flume, x)
+    if scene.amplitude > 0 and scene.theory == "grimshaw":
+        return _grimshaw_particles(scene, flume, x, z, eta, n_f, kind, parent)
     u = np.zeros_like(x)
     if scene.amplitude > 0:
         if scene.velocity == "paper":
@@ -269,6 +292,22 @@ def build_particles(scene: Scene, flume: Flume | None = None) -> tuple[Particles
         u[:n_f] = u_f
     w = np.zeros_like(x)
     p = np.maximum(scene.density * scene.gravity * (scene.depth + eta - z), 0.0)
+    p[dummy] = p[parent[dummy]]
+    mass = scene.density * scene.dr ** 2
+    return Particles(x=x, z=z, u=u, w=w, p=p, kind=kind, parent=parent, mass=mass), flume
+
+
+def _grimshaw_particles(scene: Scene, flume: Flume, x, z, eta, n_f, kind, parent):
+    """The particles of :func:`build_particles` with Grimshaw's third-order wave: fluid velocity
+    (u, w) at each fluid particle, the pressure (hydrostatic plus dynamic) at every particle
+    below the surface (0 above it, and no suction), dummies carrying their wall's pressure."""
+    a, d, g = scene.amplitude, scene.depth, scene.gravity
+    u = np.zeros_like(x)
+    w = np.zeros_like(x)
+    u[:n_f], w[:n_f] = theory.grimshaw_velocity(x[:n_f], z[:n_f], a, d, x0=flume.crest_x, g=g)
+    p = theory.grimshaw_pressure(x, z, a, d, x0=flume.crest_x, g=g, rho=scene.density)
+    p = np.where(z < d + eta, np.maximum(p, 0.0), 0.0)
+    dummy = kind == DUMMY
     p[dummy] = p[parent[dummy]]
     mass = scene.density * scene.dr ** 2
     return Particles(x=x, z=z, u=u, w=w, p=p, kind=kind, parent=parent, mass=mass), flume

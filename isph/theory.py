@@ -1,5 +1,6 @@
-"""Analytic and empirical references: the solitary wave (Eqs. 21-22), the convergence order
-(Eq. 23), Hall & Watts (Eq. 24) and the paper's run-up fit (Eq. 25). SI units throughout."""
+"""Analytic and empirical references: the solitary wave (Eqs. 21-22, and Grimshaw's third-order
+wave as an option), the convergence order (Eq. 23), Hall & Watts (Eq. 24) and the paper's
+run-up fit (Eq. 25). SI units throughout."""
 import math
 
 import numpy as np
@@ -46,6 +47,122 @@ def velocity_steady(eta, a, d, g=G):
     without change of form (mass flux c eta through a section moving with the wave)."""
     eta = np.asarray(eta)
     return celerity(a, d, g) * eta / (d + eta)
+
+
+# Grimshaw's third-order solitary wave (Grimshaw, R. 1971, The solitary wave in water of
+# variable depth. Part 2, J. Fluid Mech. 46, 611-622), in the form commonly quoted for wave
+# generation: powers of eps = a/d and of S = sech^2(kappa (x - x0)), with q = tanh(kappa (x - x0)),
+# q^2 = 1 - S, as in Fenton (1972, J. Fluid Mech. 53, 257-271, whose ninth-order series it is
+# the third-order truncation of). Lengths scale with d, velocities with sqrt(g d), pressure with
+# rho g d; z is measured up from the bed (Z = z / d); the wave travels towards +x and the water
+# is at rest far from the crest. w is the one continuity gives for u; the pressure is Bernoulli's
+# p = rho g (d - z) + rho (c u - (u^2 + w^2) / 2), expanded to third order.
+
+def _grimshaw_phase(x, a, d, x0):
+    """S = sech^2(kappa (x - x0)) (written without overflow far out) and q = tanh(kappa (x - x0))."""
+    xi = grimshaw_shape(a, d) * (np.asarray(x, float) - x0)
+    t = np.exp(-2.0 * np.abs(xi))
+    return 4.0 * t / (1.0 + t) ** 2, np.tanh(xi)
+
+
+def grimshaw_shape(a, d):
+    """Shape factor kappa = sqrt(3 eps / 4) (1 - 5/8 eps + 71/128 eps^2) / d [1/m] of Grimshaw's
+    third-order solitary wave, eps = a/d (k of Eq. 21 with its second- and third-order
+    corrections)."""
+    eps = a / d
+    return math.sqrt(0.75 * eps) * (1.0 - 5.0 / 8.0 * eps + 71.0 / 128.0 * eps ** 2) / d
+
+
+def grimshaw_celerity(a, d, g=G):
+    """Celerity of Grimshaw's third-order solitary wave [m/s]:
+    c^2 = g d (1 + eps - eps^2 / 20 - 3 eps^3 / 70), eps = a/d."""
+    eps = a / d
+    return math.sqrt(g * d * (1.0 + eps - eps ** 2 / 20.0 - 3.0 / 70.0 * eps ** 3))
+
+
+def grimshaw_surface(x, a, d, x0=0.0):
+    """Surface elevation above still water of Grimshaw's third-order solitary wave [m], crest
+    a at x0: eta / d = eps S - 3/4 eps^2 S q^2 + eps^3 (5/8 S q^2 - 101/80 S^2 q^2)."""
+    eps = a / d
+    s, q = _grimshaw_phase(x, a, d, x0)
+    q2 = q * q
+    return d * (eps * s - 0.75 * eps ** 2 * s * q2
+                + eps ** 3 * (5.0 / 8.0 * s * q2 - 101.0 / 80.0 * s * s * q2))
+
+
+def grimshaw_velocity(x, z, a, d, x0=0.0, g=G):
+    """Horizontal and vertical velocity (u, w) [m/s] of Grimshaw's third-order solitary wave at
+    (x, z), z above the bed (valid for 0 <= z <= d + eta):
+
+        u / sqrt(g d) = eps S + eps^2 (S/4 - S^2 + Z^2 (-3/2 S + 9/4 S^2))
+                        + eps^3 (-19/40 S - 1/5 S^2 + 6/5 S^3 + Z^2 (3/2 S + 15/4 S^2 - 15/2 S^3)
+                                 + Z^4 (3/8 S - 45/16 S^2 + 45/16 S^3)),
+        w / sqrt(g d) = sqrt(3 eps) Z q [eps S + eps^2 (-3/8 S - 2 S^2 + Z^2 (-1/2 S + 3/2 S^2))
+                        + eps^3 (-49/640 S + 17/20 S^2 + 18/5 S^3
+                                 + Z^2 (13/16 S + 25/16 S^2 - 15/2 S^3)
+                                 + Z^4 (3/40 S - 9/8 S^2 + 27/16 S^3))],
+
+    Z = z / d; w > 0 ahead of the crest, where the surface rises."""
+    eps = a / d
+    s, q = _grimshaw_phase(x, a, d, x0)
+    zz = np.asarray(z, float) / d
+    z2 = zz * zz
+    s2, s3 = s * s, s * s * s
+    u = (eps * s
+         + eps ** 2 * (0.25 * s - s2 + z2 * (-1.5 * s + 2.25 * s2))
+         + eps ** 3 * (-19.0 / 40.0 * s - 0.2 * s2 + 1.2 * s3
+                       + z2 * (1.5 * s + 3.75 * s2 - 7.5 * s3)
+                       + z2 * z2 * (0.375 * s - 45.0 / 16.0 * s2 + 45.0 / 16.0 * s3)))
+    w = math.sqrt(3.0 * eps) * zz * q * (
+        eps * s
+        + eps ** 2 * (-0.375 * s - 2.0 * s2 + z2 * (-0.5 * s + 1.5 * s2))
+        + eps ** 3 * (-49.0 / 640.0 * s + 0.85 * s2 + 3.6 * s3
+                      + z2 * (13.0 / 16.0 * s + 25.0 / 16.0 * s2 - 7.5 * s3)
+                      + z2 * z2 * (0.075 * s - 1.125 * s2 + 27.0 / 16.0 * s3)))
+    scale = math.sqrt(g * d)
+    return scale * u, scale * w
+
+
+def grimshaw_pressure(x, z, a, d, x0=0.0, g=G, rho=1000.0):
+    """Pressure above atmospheric [Pa] under Grimshaw's third-order solitary wave at (x, z), z
+    above the bed (valid for 0 <= z <= d + eta; it vanishes on the surface to O(eps^4)):
+
+        p / (rho g d) = (1 - Z) + eps S + eps^2 (3/4 S - 3/2 S^2 + Z^2 (-3/2 S + 9/4 S^2))
+                        + eps^3 (-1/2 S - 19/20 S^2 + 11/5 S^3
+                                 + Z^2 (3/4 S + 39/8 S^2 - 33/4 S^3)
+                                 + Z^4 (3/8 S - 45/16 S^2 + 45/16 S^3)),
+
+    the hydrostatic pressure of still water, rho g (d - z), plus the dynamic part
+    rho (c u - (u^2 + w^2) / 2) of Bernoulli's equation in the frame of the wave."""
+    eps = a / d
+    s, _ = _grimshaw_phase(x, a, d, x0)
+    zz = np.asarray(z, float) / d
+    z2 = zz * zz
+    s2, s3 = s * s, s * s * s
+    p = ((1.0 - zz) + eps * s
+         + eps ** 2 * (0.75 * s - 1.5 * s2 + z2 * (-1.5 * s + 2.25 * s2))
+         + eps ** 3 * (-0.5 * s - 0.95 * s2 + 2.2 * s3
+                       + z2 * (0.75 * s + 39.0 / 8.0 * s2 - 8.25 * s3)
+                       + z2 * z2 * (0.375 * s - 45.0 / 16.0 * s2 + 45.0 / 16.0 * s3)))
+    return rho * g * d * p
+
+
+def grimshaw_tail_length(a, d, fraction=0.01):
+    """Distance from the crest at which Grimshaw's third-order surface falls to ``fraction`` of
+    a [m] (the rule of :func:`tail_length` applied to this profile; found by bisection, as the
+    profile falls monotonically from the crest for every allowed a/d)."""
+    lo, hi = 0.0, tail_length(a, d, fraction)
+    while grimshaw_surface(hi, a, d) > fraction * a:
+        hi *= 2.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if grimshaw_surface(mid, a, d) > fraction * a:
+            lo = mid
+        else:
+            hi = mid
+        if hi - lo <= 1e-12 * hi:
+            break
+    return 0.5 * (lo + hi)
 
 
 def convergence_order(spacings, errors):
