@@ -19,6 +19,9 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/gather.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/stability.smk"
+include: "workflow/rules/runup_convergence.smk"
+include: "workflow/rules/tradeoff.smk"
 
 
 localrules:
@@ -26,9 +29,14 @@ localrules:
     gather_runup,
     gather_convergence,
     gather_timestep,
+    gather_stability,
+    stability,
     figure,
     table,
     summary,
+    runup_convergence,
+    gather_runup_convergence,
+    figure_runup_convergence,
 
 
 rule all:

@@ -47,6 +47,18 @@ convergence:
   dt: 0.001
   spacings: [0.02, 0.01, 0.005]
 
+# Run-up convergence (its own target, not part of `all`: snakemake -j2 runup_convergence): the
+# six d = 0.2 m cases of Table 2 above, by test number, at three spacings, with the run-up
+# study's dt, t_end and stop; the order, a Richardson-extrapolated run-up and Roache's GCI per
+# case in results/runup_convergence.nc (isph.convergence). A fixed dt at every spacing keeps
+# the time-step error the same, so the differences between spacings are the spacing's.
+runup_convergence:
+  tests: [4, 5, 9, 10, 20, 21]
+  spacings: [0.02, 0.01, 0.005]
+  dt: 0.001
+  t_end: auto
+  stop: receded
+
 # Time-step study (Fig. 1): dr = 0.01 m at two fixed steps; the paper's 0.002 s diverged.
 timestep:
   a: 0.06
@@ -55,3 +67,117 @@ timestep:
   t_end: 1.0
   steps: [0.001, 0.002]
   profile_time: 0.5    # time of the surface-profile comparison of Fig. 1 [s]
+
+# Speed against accuracy (issue 8): `snakemake -j2 tradeoff`, not part of `all`. The
+# propagation case (the convergence section's wave: a/d = 0.3, d = 0.2 m, flat flume, t_end)
+# and the run-up cases `tests` (from runup.cases; 5: 1:1 slope, 21: vertical wall) at each
+# spacing of `sweeps`: the base (the study's own dt, default PPE tolerance and scheme) and one
+# setting changed at a time, each listed value alone; `combined` changes several at once.
+# Not every combination: the base and the larger steps (fixed and Courant) at every spacing map
+# where each spacing is cheapest and still stable; all three tolerances, the smallest step and
+# the combination where a run costs seconds (dr >= 0.02 m, and the propagation case at 0.01 m);
+# where it costs minutes only what can move the front down in cost (larger steps, 1e-4).
+# Every scheme at every spacing: free while it is the default's scene (shared), about 9 min
+# more once it is not (most of it the three dr = 0.005 m runs).
+# A run with the scene of another study's run (the convergence runs, the Table 2 runs of
+# tests 5 and 21 at dr = 0.02 m, the run-up convergence runs) uses that file instead of a new
+# run. 90 new runs, estimated ~18 min of core time at 2-4 us per particle-step and 3 s start
+# each, one thread (isph.tradeoff.estimated_cost; the shared runs, among them the run-up
+# convergence study that `runup_reference` reads, are not counted).
+tradeoff:
+  tests: [5, 21]
+  # The scheme axis: named overlays of scene keys over scene_defaults ("default" is
+  # scene_defaults alone). "paper" pins the paper's choice of each scheme option (the same
+  # scene as the default today, so its entries share the base runs; when a new option becomes
+  # the default, add its paper value here). A candidate scheme is one more line, e.g.
+  # `corrected: {free_surface_gradient: corrected}`; `scheme: all` in a sweep runs every one.
+  schemes:
+    paper: {free_surface_gradient: doubled, density_relaxation: 0.0}
+    # the stabilised options of the README's "The scheme" (better still water, worse wave)
+    stabilised: {free_surface_gradient: corrected, density_relaxation: 0.2}
+  # dt_max of the Courant runs [s]: high enough that Eq. 20 sets the step even at dr = 0.04 m
+  # and C = 0.4 (0.036 s at the wave's 0.45 m/s; with 0.01, C = 0.2 and 0.4 were one run there)
+  cfl_dt_max: 0.05
+  sweeps:
+    # Fixed steps: 0.0005 s up to the largest stable step of the stability study's bisection
+    # (0.026 s at dr = 0.04 m, 0.0099 s at 0.02 m, 0.004-0.006 s at 0.01 m; the top values here
+    # sit just below it). A step past the limit diverges and costs little: its entry is kept,
+    # marked diverged. Courant: 0.1 is Eq. 20's, 0.2 and 0.4 past it.
+    - {dr: 0.04, dt: [0.0005, 0.002, 0.004, 0.01, 0.02], cfl: [0.1, 0.2, 0.4],
+       ppe_rtol: [1.0e-4, 1.0e-6, 1.0e-8], scheme: all, combined: [{dt: 0.002, ppe_rtol: 1.0e-6}]}
+    - {dr: 0.02, dt: [0.0005, 0.002, 0.004, 0.008], cfl: [0.1, 0.2, 0.4],
+       ppe_rtol: [1.0e-4, 1.0e-6, 1.0e-8], scheme: all, combined: [{dt: 0.002, ppe_rtol: 1.0e-6}]}
+    # dr = 0.01 m: the propagation case gets every axis (~30 s a run); the run-up cases (~25 s
+    # a run at dt = 0.001 s) the steps upwards, the Courant rule past Eq. 20 and the loosest
+    # tolerance, the ones that can make a run cheaper.
+    - {dr: 0.01, cases: [propagation], dt: [0.0005, 0.002, 0.004], cfl: [0.1, 0.2, 0.4],
+       ppe_rtol: [1.0e-4, 1.0e-6, 1.0e-8], scheme: all, combined: [{dt: 0.002, ppe_rtol: 1.0e-6}]}
+    - {dr: 0.01, cases: [test5, test21], dt: [0.002, 0.004], cfl: [0.2, 0.4], ppe_rtol: [1.0e-4],
+       scheme: all, combined: [{dt: 0.002, ppe_rtol: 1.0e-6}]}
+    # dr = 0.005 m: the base runs are shared (convergence, run-up convergence); a new run costs
+    # minutes, so only the larger steps and the loosest tolerance on the propagation case.
+    - {dr: 0.005, cases: [propagation], dt: [0.002, 0.004], cfl: [0.2, 0.4], ppe_rtol: [1.0e-4],
+       scheme: all}
+    - {dr: 0.005, cases: [test5, test21], scheme: [paper]}
+  # Reference run-up per test: the run-up convergence study's Richardson-extrapolated R/d
+  # (times d) from `file`; with file: null (or a NaN there) the finest base run of the test.
+  runup_reference:
+    file: results/runup_convergence.nc
+    variable: runup_over_d_extrapolated
+    particle_variable: runup_over_d_extrapolated_particle
+    relative_to_depth: true
+
+# Stability at the extremes (issue 8), its own target: `snakemake -j2 stability` (not part of
+# all) -> results/stability.nc. Every setting is the base scene (the propagation case of
+# `convergence` at dr = 0.02 m) with its `scene` keys merged over it; t_end: auto is the
+# run-up time of a Table 2 case, reflected_twice the time the wave reflected by the
+# structure needs to cross the flume twice. `bisect`: the largest fixed dt in [lo, hi] that
+# completes, to hi/lo - 1 <= tol, then runs `past` times beyond it.
+stability:
+  base:
+    dr: 0.02
+    depth: 0.2
+    wave: {amplitude: 0.06}
+    structure: none
+    t_end: 1.0
+    dt: 0.001
+  bisect:
+    - {name: dt_limit_dr0.04, scene: {dr: 0.04}, lo: 0.01, hi: 0.08, tol: 0.05, past: [2, 5]}
+    - {name: dt_limit_dr0.02, scene: {dr: 0.02}, lo: 0.004, hi: 0.02, tol: 0.05, past: [2, 5]}
+    - {name: dt_limit_dr0.01, scene: {dr: 0.01}, lo: 0.002, hi: 0.01, tol: 0.05, past: [2, 5]}
+    # 38 000 particles: 0.3 s of simulated time keeps each trial to a few minutes
+    - {name: dt_limit_dr0.005, scene: {dr: 0.005, t_end: 0.3}, lo: 0.001, hi: 0.005, tol: 0.1,
+       past: [2, 5]}
+  runs:
+    # large waves (they break or jet): d = 0.2 m, dr = 0.02 m, t_end as the run-up cases
+    - {name: wave0.5_vertical, varied: a/d = 0.5 at the vertical wall,
+       scene: {structure: vertical, wave: {amplitude: 0.10}, t_end: auto}}
+    - {name: wave0.6_vertical, varied: a/d = 0.6 at the vertical wall,
+       scene: {structure: vertical, wave: {amplitude: 0.12}, t_end: auto}}
+    - {name: wave0.7_vertical, varied: a/d = 0.7 at the vertical wall,
+       scene: {structure: vertical, wave: {amplitude: 0.14}, t_end: auto}}
+    - {name: wave0.5_slope1to1, varied: a/d = 0.5 on the 1:1 slope,
+       scene: {structure: "1:1", wave: {amplitude: 0.10}, t_end: auto}}
+    - {name: wave0.6_slope1to1, varied: a/d = 0.6 on the 1:1 slope,
+       scene: {structure: "1:1", wave: {amplitude: 0.12}, t_end: auto}}
+    - {name: wave0.7_slope1to1, varied: a/d = 0.7 on the 1:1 slope,
+       scene: {structure: "1:1", wave: {amplitude: 0.14}, t_end: auto}}
+    # coarse and fine (the fine run: 150 000 particles, about 15 min; its peak memory is kept)
+    - {name: coarse_dr0.04, varied: dr = 0.04 m (5 particles per depth), scene: {dr: 0.04}}
+    - {name: fine_dr0.0025, varied: dr = 0.0025 m (80 particles per depth), scene: {dr: 0.0025}}
+    # long runs: still water in a flume of 10 d (the auto length for still water, 2 m: long
+    # enough that the end walls are 100 spacings apart, short enough for 60 000 steps), and
+    # test 21 until its reflection has crossed the flume twice
+    - {name: still_water_60s, varied: 60 s of still water,
+       scene: {wave: {amplitude: 0.0}, flume_length: 2.0, t_end: 60.0}}
+    - {name: wall_reflected_twice, varied: test 21 until the reflection crossed the flume twice,
+       scene: {structure: vertical, wave: {amplitude: 0.08}, t_end: reflected_twice}}
+    # parameter edges: beta's limits 0.8 and 0.99 (refused) and the nearest values allowed
+    - {name: beta0.8, varied: beta = 0.8, scene: {beta: 0.8}}
+    - {name: beta0.81, varied: beta = 0.81, scene: {beta: 0.81}}
+    - {name: beta0.985, varied: beta = 0.985, scene: {beta: 0.985}}
+    - {name: beta0.99, varied: beta = 0.99, scene: {beta: 0.99}}
+    - {name: h_over_dr1, varied: h/dr = 1, scene: {h_over_dr: 1.0}}
+    - {name: h_over_dr2, varied: h/dr = 2, scene: {h_over_dr: 2.0}}
+    - {name: viscosity0, varied: nu = 0, scene: {viscosity: 0.0}}
+    - {name: viscosity0.01, varied: nu = 0.01 m2/s, scene: {viscosity: 0.01}}

@@ -122,6 +122,128 @@ def fig6(runup, stem):
     _save(fig, stem)
 
 
+def runup_convergence(conv, stem):
+    """R/d against particle spacing per case (results/runup_convergence.nc,
+    :func:`isph.convergence.gather_runup_convergence`): the gauge and highest-particle run-ups,
+    the Richardson curve f_ext + (f1 - f_ext) (dr / dr1)^p through the gauge's finest point,
+    the extrapolated value at dr = 0 with its GCI band about the finest value, Eq. 25 and, on
+    the 1:1 slope, Hall & Watts. Not one of the paper's figures (not in FIGURE_SOURCES)."""
+    from .convergence import FLAGS
+
+    n = conv.sizes["test"]
+    ncol = min(3, n)
+    nrow = -(-n // ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 3.4 * nrow), squeeze=False,
+                             layout="constrained")
+    dr = conv.dr.values
+    for k, ax in enumerate(axes.flat):
+        if k >= n:
+            ax.set_visible(False)
+            continue
+        c = conv.isel(test=k)
+        done = c.status.values == "completed"
+        marker, color = SLOPE_STYLE.get(str(c.slope.values), ("o", "C0"))
+        ax.plot(dr[done], c.runup_over_d.values[done], marker, color=color, ls="none",
+                label="ISPH, run-up gauge")
+        if (~done).any():
+            ax.plot(dr[~done], c.runup_over_d.values[~done], marker, mfc="none", color=color,
+                    ls="none", label="ISPH, diverged (until then)")
+        ax.plot(dr[done], c.runup_particle_over_d.values[done], "x", color="0.4", ls="none",
+                label="ISPH, highest particle")
+        f_ext, p = float(c.runup_over_d_extrapolated), float(c.order)
+        f1, u = float(c.runup_over_d_finest), float(c.runup_over_d_uncertainty)
+        if np.isfinite(f_ext):
+            h1 = float(dr[done].min())
+            x = np.linspace(0.0, dr.max(), 100)
+            if np.isfinite(p) and FLAGS[int(c.convergence_flag)] != "oscillatory":
+                fallback = int(c.convergence_flag) != 0  # the formal order, not the observed
+                ax.plot(x, f_ext + (f1 - f_ext) * (x / h1) ** p, ":" if fallback else "-",
+                        color=color, lw=1, label=f"Richardson, p = {p:.2f}"
+                        + (" (formal, fallback)" if fallback else ""))
+            ax.errorbar([0.0], [f1], yerr=[[u], [u]], fmt="none", ecolor="k", capsize=4,
+                        label=f"GCI band, {float(c.gci_fine):.1%} (Fs = {float(c.safety_factor):g})")
+            ax.plot([0.0], [f_ext], "*", color="k", ms=9, label=f"extrapolated {f_ext:.3f}")
+        ax.axhline(float(c.paper_fit_runup_over_d), color="k", ls="--", lw=1,
+                   label=f"Eq. 25: {float(c.paper_fit_runup_over_d):.3f}")
+        hw = float(c.hall_watts_runup_over_d)
+        if np.isfinite(hw):
+            ax.axhline(hw, color="k", ls=":", lw=1.2, label=f"Hall & Watts: {hw:.3f}")
+        flag = FLAGS[int(c.convergence_flag)]
+        ax.set_title(f"test {int(c.test)}: {c.slope.values}, a/d = {float(c.a_over_d):.2g} "
+                     f"(p obs. {float(c.order_observed):.2f}, {flag})", fontsize=9)
+        ax.set_xlim(-0.06 * dr.max(), 1.06 * dr.max())
+        ax.set_xlabel("particle spacing dr [m]")
+        ax.set_ylabel("relative run-up R/d [-]")
+        ax.legend(fontsize=6.5, loc="best")
+    fig.suptitle(f"Run-up convergence with particle spacing, d = "
+                 f"{', '.join(f'{v:g}' for v in np.unique(conv.d.values))} m: Richardson "
+                 f"extrapolation to dr = 0 and Roache's GCI")
+    _save(fig, stem)
+
+
+TRADEOFF_MARKER = {"base": "o", "dt": "s", "cfl": "^", "ppe_rtol": "D", "scheme": "P",
+                   "combined": "*"}
+
+
+def tradeoff(ds, stem, floor=1e-4):
+    """Error against wall time (log-log) of the trade-off runs (results/tradeoff.nc,
+    :func:`isph.tradeoff.gather_tradeoff`), one panel per case: marker by setting kind, colour
+    by spacing, the Pareto front as a line, diverged runs as crosses along the top; errors
+    below ``floor`` (the reference run itself, tolerances that change nothing) are drawn on it.
+    Not one of the paper's figures: drawn by the ``tradeoff`` target only."""
+    from matplotlib.ticker import FuncFormatter, NullFormatter
+
+    from .tradeoff import pareto_front
+
+    cases = list(dict.fromkeys(ds.case.values.tolist()))
+    fig, axes = plt.subplots(1, len(cases), figsize=(5.2 * len(cases), 4.6), squeeze=False,
+                             layout="constrained")
+    spacings = sorted(set(ds.dr.values.tolist()), reverse=True)
+    colour = {dr: f"C{k}" for k, dr in enumerate(spacings)}
+    err = ds.headline_error.values
+    shown = np.maximum(err, floor)
+    wall = ds.wall_time_s.values
+    for ax, case in zip(axes[0], cases):
+        m = ds.case.values == case
+        done = m & (ds.status.values == "completed") & np.isfinite(err)
+        top = 2.0 * np.nanmax(shown[done]) if done.any() else 1.0
+        bottom = 0.6 * np.nanmin(shown[done]) if done.any() else floor
+        for k in np.flatnonzero(done):
+            ax.plot(wall[k], shown[k], TRADEOFF_MARKER.get(str(ds.setting_kind.values[k]), "o"),
+                    color=colour[float(ds.dr.values[k])], ms=6, mec="k", mew=0.4, ls="none")
+        if (done & (err < floor)).any():
+            ax.axhline(floor, color="0.6", lw=0.8, ls=":",
+                       label=f"below {100 * floor:g} % (drawn on the line)")
+        bad = m & (ds.status.values != "completed")
+        ax.plot(wall[bad], np.full(bad.sum(), top), "x", color="C3", ms=7, ls="none",
+                label=f"diverged ({bad.sum()}), at the top" if bad.any() else None)
+        idx = np.flatnonzero(done)
+        front = idx[pareto_front(wall[idx], err[idx])]
+        ax.step(wall[front], shown[front], where="post", color="k", lw=1.2, label="Pareto front")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_ylim(bottom, top * 1.4)
+        ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+        ax.xaxis.set_minor_formatter(NullFormatter())
+        ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{100 * v:g} %"))
+        ax.yaxis.set_minor_formatter(NullFormatter())
+        ax.set_xlabel("wall time of the run, one thread [s]")
+        ax.set_ylabel("mean crest error |H - a| / a" if case == "propagation"
+                      else "|max run-up error| against the reference")
+        ax.set_title(f"{case}: {ds.structure.values[np.flatnonzero(m)[0]]}, "
+                     f"a/d = {float(ds.a.values[m][0] / ds.d.values[m][0]):.2g}")
+        ax.grid(True, which="both", lw=0.3, alpha=0.5)
+        ax.legend(fontsize=7, loc="best")
+    handles = [plt.Line2D([], [], marker=mk, color="0.5", mec="k", mew=0.4, ls="none", label=kind)
+               for kind, mk in TRADEOFF_MARKER.items() if kind in set(ds.setting_kind.values)]
+    handles += [plt.Line2D([], [], marker="o", color=colour[dr], ls="none", label=f"dr = {dr:g} m")
+                for dr in spacings]
+    fig.legend(handles=handles, loc="outside right center", fontsize=8, title="setting / spacing")
+    fig.suptitle("Speed against accuracy: error against wall time, Pareto front per case "
+                 f"(run-up reference: {ds.attrs.get('runup_reference_source', '?')})", fontsize=10)
+    _save(fig, stem)
+
+
 # Each figure and the gathered file it is drawn from (results/<file>).
 FIGURE_SOURCES = {"fig1": "timestep.nc", "fig2": "convergence.nc", "fig4": "runup.nc",
                   "fig6": "runup.nc"}

@@ -32,6 +32,36 @@ def runup_scene(case: dict, runup: dict, defaults: dict | None = None) -> dict:
     return raw
 
 
+def runup_convergence_cases(study: dict, cases: list) -> list[dict]:
+    """The Table 2 cases that the run-up convergence study (config ``runup_convergence``) names
+    by test number in ``study["tests"]``, taken from ``cases`` (config ``runup.cases``) so
+    that a, d and slope are written once. ValueError for a number not among them, or when
+    there is no such study (``study`` empty or None)."""
+    if not study or not study.get("tests"):
+        raise ValueError("runup_convergence: the config has no runup_convergence section with "
+                         "tests (Table 2 test numbers from runup.cases; see config.yaml)")
+    by_test = {int(c["test"]): c for c in cases}
+    tests = [int(t) for t in study["tests"]]
+    missing = [t for t in tests if t not in by_test]
+    if missing:
+        raise ValueError(f"runup_convergence.tests: test(s) {missing} not in runup.cases "
+                         f"(allowed: {sorted(by_test)})")
+    if len(set(tests)) != len(tests):
+        raise ValueError(f"runup_convergence.tests: each test once, got {tests}")
+    return [by_test[t] for t in tests]
+
+
+def runup_convergence_scene(case: dict, dr: float, study: dict,
+                            defaults: dict | None = None) -> dict:
+    """Scene of one Table 2 case at spacing ``dr`` for the run-up convergence study: the
+    scene of :func:`runup_scene` with the settings ``study`` (dt, t_end, stop, tail of config
+    ``runup_convergence``) and ``dr`` in place of the study's spacing."""
+    settings = {k: study[k] for k in ("dt", "t_end", "stop", "tail") if k in study}
+    raw = runup_scene(case, {**settings, "dr": dr}, defaults)
+    raw["name"] = f"Table 2 test {case['test']}, dr = {dr:g} m (run-up convergence)"
+    return raw
+
+
 def convergence_scene(dr: float, conv: dict, defaults: dict | None = None) -> dict:
     raw = dict(defaults or {})
     raw.update({"name": f"convergence dr = {dr:g} m", "dr": dr, "depth": conv["d"],

@@ -20,8 +20,9 @@ def _solver_hash(skip=()):
     return digest.hexdigest()[:16]
 
 
-# drawing code cannot change a run: editing it redraws, it does not rerun the simulations
-SOLVER = _solver_hash(skip=("plots.py", "animate.py"))
+# drawing, run-up convergence and trade-off code cannot change a run: editing it redraws or
+# regathers, it does not rerun the simulations
+SOLVER = _solver_hash(skip=("plots.py", "animate.py", "convergence.py", "tradeoff.py"))
 LIBRARY = _solver_hash()
 
 
@@ -79,3 +80,29 @@ wildcard_constraints:
     dt=r"[0-9.e-]+",
     fig=r"fig\d+",
     table=r"[a-z]+",
+
+
+# The stability study (workflow/rules/stability.smk): its settings and their resources.
+from isph.stability import stability_scene
+
+STABILITY = config.get("stability") or {"base": {}, "runs": [], "bisect": []}
+STAB_RUNS = {e["name"]: e for e in STABILITY.get("runs", [])}
+STAB_BISECT = {e["name"]: e for e in STABILITY.get("bisect", [])}
+
+
+def _stab_scene(entry):
+    return stability_scene(entry, STABILITY, DEFAULTS)
+
+
+def _stab_resources(entry, fn, fallback):
+    try:  # a refused scene has no particle count: the job only writes the refusal
+        return fn(_stab_scene(entry))
+    except ValueError:
+        return fallback
+
+
+def _bisect_runtime(entry):
+    """Each trial at most as long as a run at lo; the trials and the past runs bounded by
+    max_trials + len(past)."""
+    scene = dict(_stab_scene(entry), dt=float(entry["lo"]))
+    return (int(entry.get("max_trials", 12)) + len(entry.get("past", [2, 5]))) * runtime_min(scene)

@@ -58,6 +58,38 @@ properties:
         type: array
         minItems: 2
         items: {type: number, exclusiveMinimum: 0}
+  runup_convergence:
+    type: object
+    additionalProperties: false
+    required: [tests, spacings, dt, t_end]
+    description: >-
+      run-up convergence with particle spacing (its own target, snakemake runup_convergence):
+      Table 2 cases named by test number (a, d and slope from runup.cases) at each spacing
+    properties:
+      tests:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 1}
+      spacings:
+        type: array
+        minItems: 3
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0, maximum: 0.1}
+        description: at least three; the three finest completed runs give the order and GCI
+      dt: {type: number, exclusiveMinimum: 0, maximum: 0.1}
+      t_end:
+        oneOf:
+          - {type: number, exclusiveMinimum: 0}
+          - {const: auto}
+      tail:
+        type: number
+        minimum: 0.001
+        maximum: 0.1
+        description: the flume rule's tail, a fraction of a (scene key wave.tail; default 0.01)
+      stop:
+        enum: [t_end, receded]
+        description: scene key stop; receded ends a run once its run-up has peaked and drawn back
   timestep:
     type: object
     additionalProperties: false
@@ -72,3 +104,105 @@ properties:
         minItems: 1
         items: {type: number, exclusiveMinimum: 0}
       profile_time: {type: number, minimum: 0}
+  tradeoff:
+    type: object
+    additionalProperties: false
+    required: [tests, sweeps]
+    description: the speed-accuracy study (target tradeoff, not part of all)
+    properties:
+      tests:
+        type: array
+        items: {type: integer, minimum: 1}
+        description: run-up cases by Table 2 test number (taken from runup.cases)
+      schemes:
+        type: object
+        description: named overlays of scene keys over scene_defaults ("default" is implied)
+        additionalProperties: {type: object}
+      cfl_dt_max: {type: number, exclusiveMinimum: 0, maximum: 0.1}
+      sweeps:
+        type: array
+        minItems: 1
+        items:
+          type: object
+          additionalProperties: false
+          required: [dr]
+          properties:
+            dr: {type: number, exclusiveMinimum: 0, maximum: 0.1}
+            cases:
+              type: array
+              items: {type: string, pattern: "^(propagation|test[0-9]+)$"}
+            dt:
+              type: array
+              items: {type: number, exclusiveMinimum: 0, maximum: 0.1}
+            cfl:
+              type: array
+              items: {type: number, exclusiveMinimum: 0, maximum: 1}
+            ppe_rtol:
+              type: array
+              items: {type: number, exclusiveMinimum: 0, maximum: 1.0e-3}
+            scheme:
+              oneOf:
+                - {const: all}
+                - {type: array, items: {type: string}}
+            combined:
+              type: array
+              items:
+                type: object
+                additionalProperties: false
+                minProperties: 1
+                properties:
+                  dt: {type: number, exclusiveMinimum: 0, maximum: 0.1}
+                  cfl: {type: number, exclusiveMinimum: 0, maximum: 1}
+                  ppe_rtol: {type: number, exclusiveMinimum: 0, maximum: 1.0e-3}
+                  scheme: {type: string}
+      runup_reference:
+        type: object
+        additionalProperties: false
+        description: >-
+          the reference run-up per test: a gathered file (e.g. results/runup_convergence.nc)
+          with the variable names of the extrapolated run-up; file null = the finest base run
+        properties:
+          file: {type: [string, "null"]}
+          variable: {type: [string, "null"]}
+          particle_variable: {type: [string, "null"]}
+          test_dim: {type: string}
+          relative_to_depth:
+            type: boolean
+            description: the variables are R/d (multiplied by the file's d per test)
+  stability:
+    type: object
+    additionalProperties: false
+    required: [base]
+    description: >-
+      stability at the extremes (issue 8), target `stability`: settings merged over the base
+      scene (isph.stability.stability_scene)
+    properties:
+      base:
+        type: object
+        description: the base scene (scene keys; checked by isph)
+      bisect:
+        type: array
+        items:
+          type: object
+          additionalProperties: false
+          required: [name, lo, hi]
+          properties:
+            name: {type: string, pattern: "^[A-Za-z0-9_.-]+$"}
+            scene: {type: object}
+            lo: {type: number, exclusiveMinimum: 0, maximum: 0.1}
+            hi: {type: number, exclusiveMinimum: 0, maximum: 0.1}
+            tol: {type: number, exclusiveMinimum: 0}
+            max_trials: {type: integer, minimum: 2}
+            past:
+              type: array
+              items: {type: number, exclusiveMinimum: 1}
+      runs:
+        type: array
+        items:
+          type: object
+          additionalProperties: false
+          required: [name]
+          properties:
+            name: {type: string, pattern: "^[A-Za-z0-9_.-]+$"}
+            varied: {type: string}
+            scene: {type: object}

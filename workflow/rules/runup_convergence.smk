@@ -1,0 +1,87 @@
+# Run-up convergence with particle spacing (config runup_convergence): Table 2 cases, named by
+# test number, at each spacing, gathered into results/runup_convergence.nc (observed order,
+# Richardson extrapolation, GCI; isph.convergence) with its figure. Not part of `all`:
+# `snakemake -j2 runup_convergence`. The dr = 0.02 m runs are separate files from the main
+# study's (same scene but for its name), so this target never touches results/runs/runup/.
+from isph.study import runup_convergence_cases, runup_convergence_scene
+
+RC = config.get("runup_convergence")
+RC_CASES = (
+    {f"{c['test']:02d}": c for c in runup_convergence_cases(RC, config["runup"]["cases"])}
+    if RC
+    else {}
+)
+RC_SPACINGS = {f"{dr:g}": dr for dr in RC["spacings"]} if RC else {}
+RC_RUNS = expand(
+    "results/runs/runup_convergence/test{test}_dr{dr}.nc", test=RC_CASES, dr=RC_SPACINGS
+)
+
+
+rule runup_convergence:
+    input:
+        "results/runup_convergence.nc",
+        "results/figures/runup_convergence.png",
+        "results/figures/runup_convergence.pdf",
+
+
+rule runup_convergence_run:
+    output:
+        "results/runs/runup_convergence/test{test}_dr{dr}.nc",
+    params:
+        scene=lambda w: runup_convergence_scene(
+            RC_CASES[w.test], RC_SPACINGS[w.dr], RC, DEFAULTS
+        ),
+        solver=SOLVER,
+    threads: 1
+    resources:
+        mem_mb=lambda w: mem_mb(
+            runup_convergence_scene(RC_CASES[w.test], RC_SPACINGS[w.dr], RC, DEFAULTS)
+        ),
+        runtime=lambda w: runtime_min(
+            runup_convergence_scene(RC_CASES[w.test], RC_SPACINGS[w.dr], RC, DEFAULTS)
+        ),
+    conda:
+        "../envs/isph.yaml"
+    log:
+        "results/logs/runup_convergence/test{test}_dr{dr}.log",
+    benchmark:
+        "results/benchmarks/runup_convergence/test{test}_dr{dr}.tsv"
+    script:
+        "../scripts/run_scene.py"
+
+
+# test-major order (each case at every spacing), as isph.convergence.gather_runup_convergence
+# expects; it checks each file's case and spacing
+rule gather_runup_convergence:
+    input:
+        # without a runup_convergence section, runup_convergence_cases says so when asked
+        runs=lambda w: RC_RUNS if RC else runup_convergence_cases(RC, []),
+    output:
+        "results/runup_convergence.nc",
+    params:
+        cases=list(RC_CASES.values()),
+        spacings=list(RC_SPACINGS.values()),
+        config_text=CONFIG_TEXT,
+        code=code_hash("gather_runup_convergence.py"),
+    conda:
+        "../envs/isph.yaml"
+    log:
+        "results/logs/gather_runup_convergence.log",
+    script:
+        "../scripts/gather_runup_convergence.py"
+
+
+rule figure_runup_convergence:
+    input:
+        "results/runup_convergence.nc",
+    output:
+        png="results/figures/runup_convergence.png",
+        pdf="results/figures/runup_convergence.pdf",
+    params:
+        code=code_hash("figure_runup_convergence.py"),
+    conda:
+        "../envs/isph.yaml"
+    log:
+        "results/logs/figures/runup_convergence.log",
+    script:
+        "../scripts/figure_runup_convergence.py"

@@ -1,0 +1,13 @@
+"""Draw results/figures/runup_convergence.png and .pdf from results/runup_convergence.nc."""
+import sys
+from pathlib import Path
+
+from isph import plots
+from isph.io import read_netcdf
+
+sm = snakemake  # noqa: F821 (injected by Snakemake)
+with open(sm.log[0], "w") as log:
+    sys.stderr = log  # a failure's traceback goes to the rule's log
+    stem = Path(sm.output.png).with_suffix("")
+    plots.runup_convergence(read_netcdf(sm.input[0]), stem)
+    log.write(f"written to {sm.output.png}, {sm.output.pdf}\n")
