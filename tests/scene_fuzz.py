@@ -19,11 +19,12 @@ BASE = {"dr": 0.04, "depth": 0.2, "wave": {"amplitude": 0.06, "velocity": "paper
                                             "crest_x": "auto"},
         "structure": "1:1", "t_end": 0.1, "dt": 0.002, "snapshots": [0.0, 0.1],
         "output_interval": 0.02}
-KEYS = ["dr", "depth", "wave.amplitude", "wave.velocity", "wave.crest_x", "structure",
+KEYS = ["dr", "depth", "wave.amplitude", "wave.velocity", "wave.theory", "wave.tail",
+        "wave.crest_x", "structure",
         "structure_height", "flume_length", "t_end", "dt", "cfl", "dt_max", "snapshots",
         "snapshot_interval", "output_interval", "beta", "h_over_dr", "viscosity", "density",
         "gravity", "free_surface_gradient", "density_relaxation", "ppe.solver", "ppe.rtol",
-        "ppe.max_iter", "name", "wave", "ppe"]
+        "ppe.max_iter", "stop", "name", "wave", "ppe"]
 TAGS = ["!!python/object:os.system {}", "!!python/object/apply:os.system ['true']",
         "!!python/name:os.system", "!!python/tuple [1, 2]", "!!binary aGVsbG8=",
         "!!set {a, b}", "!!timestamp 2001-12-14", "!!omap [{a: 1}]", "!custom 3",
