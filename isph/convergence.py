@@ -18,8 +18,10 @@ e32 = f3 - f2:
 When the three results do not converge monotonically at a credible rate (a sign change of the
 differences, differences that grow, or an order outside ORDER_RANGE) the observed order is
 not used: p is taken as the formal order FORMAL_ORDER and Fs = 3, Roache's factor for an
-estimate whose order is not verified, and the case is flagged. An oscillating sequence is not
-extrapolated at all (f_ext = f1): the sign of its error is unknown, and only the band stands. SPH has no single formal order;
+estimate whose order is not verified, and the case is flagged. An oscillating or a divergent
+sequence is not extrapolated at all (f_ext = f1): the sign of an oscillating error is unknown,
+and differences that grow say the runs are not yet in the range where the leading error term
+rules, so a Richardson step would be a guess; only the band stands. SPH has no single formal order;
 the run-up measures place the contact line to within a particle (an O(dr) term), so 1 is taken,
 which is also the conservative choice (a larger extrapolation and band than 2).
 
@@ -157,7 +159,7 @@ def grid_convergence(spacings, values, formal_order=FORMAL_ORDER, order_range=OR
         flag = MONOTONE
     p, fs = (p_obs, SAFETY_FACTOR) if flag == MONOTONE else (formal_order, SAFETY_FACTOR_FALLBACK)
     denom = r21 ** p - 1.0
-    f_ext = f1 if flag == OSCILLATORY else f1 + (f1 - f2) / denom
+    f_ext = f1 if flag in (OSCILLATORY, DIVERGENT) else f1 + (f1 - f2) / denom
     u = fs * abs(f1 - f2) / denom
     gci = u / abs(f1) if f1 != 0 else (0.0 if u == 0 else math.inf)
     return GridConvergence(float(p_obs), float(p), fs, float(f_ext), float(gci), float(u), f1, flag)

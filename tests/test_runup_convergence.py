@@ -78,6 +78,9 @@ def test_order_outside_the_credible_range_falls_back():
 def test_growing_differences_are_divergent():
     e = estimate([0.02, 0.01, 0.005], [0.80, 0.81, 0.85])
     assert e.flag == cv.DIVERGENT and e.order_observed < 0 and e.safety_factor == 3.0
+    # not extrapolated: the finest value stands, with the band of p = 1, Fs = 3
+    assert e.extrapolated == 0.85
+    assert e.uncertainty == pytest.approx(3.0 * 0.04 / (2.0 - 1.0))
 
 
 def test_equal_values_do_not_divide_by_zero():
@@ -89,7 +92,7 @@ def test_equal_values_do_not_divide_by_zero():
     assert e.extrapolated == 0.7 and e.gci_fine == 0.0
     e = estimate([0.02, 0.01, 0.005], [0.7, 0.7, 0.6])  # the two coarsest agree
     assert e.flag == cv.DIVERGENT and e.order_observed == -math.inf
-    assert e.extrapolated == pytest.approx(0.5) and np.isfinite(e.gci_fine)
+    assert e.extrapolated == 0.6 and np.isfinite(e.gci_fine)
     e = estimate([0.02, 0.01, 0.005], [0.0, 0.0, 0.0])
     assert e.flag == cv.CONVERGED and e.gci_fine == 0.0
 
