@@ -239,8 +239,11 @@ def tradeoff(ds, stem, floor=1e-4):
     handles += [plt.Line2D([], [], marker="o", color=colour[dr], ls="none", label=f"dr = {dr:g} m")
                 for dr in spacings]
     fig.legend(handles=handles, loc="outside right center", fontsize=8, title="setting / spacing")
-    fig.suptitle("Speed against accuracy: error against wall time, Pareto front per case "
-                 f"(run-up reference: {ds.attrs.get('runup_reference_source', '?')})", fontsize=10)
+    shown = {f"test {int(t)}" for t in np.unique(ds.test.values) if int(t) > 0}
+    sources = [part.strip() for part in str(ds.attrs.get("runup_reference_source", "")).split(";")
+               if part.strip().split(":")[0] in shown]
+    fig.suptitle("Speed against accuracy: error against wall time, Pareto front per case"
+                 + (f"\nrun-up reference: {'; '.join(sources)}" if sources else ""), fontsize=10)
     _save(fig, stem)
 
 

@@ -59,6 +59,13 @@ def runtime_min(raw_scene):
     return int(10 + 20e-6 * particles(raw_scene) * steps / 60)
 
 
+def run_code_hash(script):
+    """The solver's hash and a simulation rule's script: a run goes stale when either changes,
+    not when gathering or drawing code does."""
+    path = Path(workflow.basedir) / "workflow" / "scripts" / script
+    return hashlib.sha256(SOLVER.encode() + path.read_bytes()).hexdigest()[:16]
+
+
 def code_hash(script):
     """The library's hash and the rule's script: as a param, results go stale when either changes
     (profiles/default leaves the script-mtime trigger out; see the README's "Redraw")."""

@@ -18,7 +18,7 @@ rule stability_run:
     params:
         scene=lambda w: _stab_scene(STAB_RUNS[w.name]),
         solver=SOLVER,
-        code=code_hash("stability_run.py"),
+        code=run_code_hash("stability_run.py"),
     threads: 1
     resources:
         mem_mb=lambda w: _stab_resources(STAB_RUNS[w.name], mem_mb, 1000),
@@ -41,7 +41,7 @@ rule stability_bisect:
         scene=lambda w: _stab_scene(STAB_BISECT[w.name]),
         config_text=lambda w: yaml.safe_dump(STAB_BISECT[w.name], sort_keys=False),
         solver=SOLVER,
-        code=code_hash("stability_bisect.py"),
+        code=run_code_hash("stability_bisect.py"),
     threads: 1
     resources:
         mem_mb=lambda w: mem_mb(_stab_scene(STAB_BISECT[w.name])),
