@@ -165,6 +165,10 @@ stability:
     # coarse and fine (the fine run: 150 000 particles, about 15 min; its peak memory is kept)
     - {name: coarse_dr0.04, varied: dr = 0.04 m (5 particles per depth), scene: {dr: 0.04}}
     - {name: fine_dr0.0025, varied: dr = 0.0025 m (80 particles per depth), scene: {dr: 0.0025}}
+    # the same at half the step: dt = 0.001 s is past the limit there (C = 0.17 against the
+    # 0.21 bisected over 0.3 s at 0.005 m); about 30 min on one core
+    - {name: fine_dr0.0025_dt0.0005, varied: dr = 0.0025 m at dt = 0.0005 s,
+       scene: {dr: 0.0025, dt: 0.0005}}
     # long runs: still water in a flume of 10 d (the auto length for still water, 2 m: long
     # enough that the end walls are 100 spacings apart, short enough for 60 000 steps), and
     # test 21 until its reflection has crossed the flume twice
