@@ -80,14 +80,19 @@ def _base() -> dict:
     return yaml.safe_load(yaml.safe_dump(BASE))
 
 
-def case(rng: random.Random, quick: bool = False) -> tuple[str, bytes]:
-    """One generated scene file: (kind, content). ``quick``: huge and deep cases a tenth the
-    size (the CI subset; the benchmark runs the full sizes)."""
+KINDS = ["spoiled key", "yaml scalar", "removed key", "unknown key", "tag", "not a mapping",
+         "empty", "binary", "deep nesting", "huge", "alias bomb", "syntax error", "odd keys",
+         "valid"]
+KIND_WEIGHTS = [30, 12, 4, 5, 6, 3, 2, 4, 3, 3, 1, 4, 3, 10]
+
+
+def case(rng: random.Random, quick: bool = False, kind: str | None = None) -> tuple[str, bytes]:
+    """One generated scene file: (kind, content), of the given ``kind`` or one drawn by
+    KIND_WEIGHTS. ``quick``: huge and deep cases a tenth the size (the CI subset; the
+    benchmark runs the full sizes)."""
     size = 10 if quick else 1
-    kind = rng.choices(["spoiled key", "yaml scalar", "removed key", "unknown key", "tag",
-                        "not a mapping", "empty", "binary", "deep nesting", "huge",
-                        "alias bomb", "syntax error", "odd keys", "valid"],
-                       weights=[30, 12, 4, 5, 6, 3, 2, 4, 3, 3, 1, 4, 3, 10])[0]
+    if kind is None:
+        kind = rng.choices(KINDS, weights=KIND_WEIGHTS)[0]
     scene = _base()
     if kind == "spoiled key":
         for _ in range(rng.choice([1, 1, 1, 2, 3])):
@@ -205,14 +210,16 @@ def run_case(path, out) -> tuple[str, str]:
 
 
 def run_cases(n: int, seed: int, folder, quick: bool = False) -> list[tuple[str, str, str]]:
-    """Generate and check ``n`` cases in ``folder``: [(kind, outcome, stderr)]."""
+    """Generate and check ``n`` cases in ``folder``: [(kind, outcome, stderr)]. The first
+    cases go through every kind once, so that a short run still reaches each; the rest are
+    drawn."""
     from pathlib import Path
 
     folder = Path(folder)
     rng = random.Random(seed)
     results = []
     for i in range(n):
-        kind, content = case(rng, quick)
+        kind, content = case(rng, quick, KINDS[i] if i < len(KINDS) else None)
         path = folder / f"case{i:05d}.yaml"
         path.write_bytes(content)
         outcome, text = run_case(path, folder / "out" / "run.nc")
