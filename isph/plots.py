@@ -155,14 +155,18 @@ def runup_convergence(conv, stem):
         if np.isfinite(f_ext):
             h1 = float(dr[done].min())
             x = np.linspace(0.0, dr.max(), 100)
-            if np.isfinite(p) and FLAGS[int(c.convergence_flag)] != "oscillatory":
+            if np.isfinite(p) and FLAGS[int(c.convergence_flag)] not in ("oscillatory",
+                                                                          "divergent"):
                 fallback = int(c.convergence_flag) != 0  # the formal order, not the observed
                 ax.plot(x, f_ext + (f1 - f_ext) * (x / h1) ** p, ":" if fallback else "-",
                         color=color, lw=1, label=f"Richardson, p = {p:.2f}"
                         + (" (formal, fallback)" if fallback else ""))
             ax.errorbar([0.0], [f1], yerr=[[u], [u]], fmt="none", ecolor="k", capsize=4,
                         label=f"GCI band, {float(c.gci_fine):.1%} (Fs = {float(c.safety_factor):g})")
-            ax.plot([0.0], [f_ext], "*", color="k", ms=9, label=f"extrapolated {f_ext:.3f}")
+            extrapolated = FLAGS[int(c.convergence_flag)] not in ("oscillatory", "divergent")
+            ax.plot([0.0], [f_ext], "*", color="k", ms=9,
+                    label=(f"extrapolated {f_ext:.3f}" if extrapolated
+                           else f"not extrapolated: finest {f_ext:.3f}"))
         ax.axhline(float(c.paper_fit_runup_over_d), color="k", ls="--", lw=1,
                    label=f"Eq. 25: {float(c.paper_fit_runup_over_d):.3f}")
         hw = float(c.hall_watts_runup_over_d)
