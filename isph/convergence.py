@@ -42,6 +42,7 @@ import xarray as xr
 from . import theory
 from .io import read_netcdf
 from .scenes import SLOPE_ANGLE
+from .stability import _var as cf_variable  # the CF variable builder of the studies' files
 from .study import _attrs, _run_provenance
 
 FORMAL_ORDER = 1.0  # order assumed when the observed one is not credible (module docstring)
@@ -221,13 +222,7 @@ def gather_runup_convergence(paths, cases, spacings, config_text="") -> xr.Datas
     eq25 = theory.paper_runup_fit(s_ad)
     hw = np.where(slope_deg == 45.0, theory.hall_watts(s_ad), np.nan)
 
-    def v(dims, data, units, long_name, **kw):
-        attrs = {"long_name": long_name}
-        if units is not None:
-            attrs["units"] = units
-        attrs.update(kw)
-        return xr.Variable(dims, data, attrs)
-
+    v = cf_variable
     flag_attrs = {"flag_values": np.array(list(FLAGS), np.int8),
                   "flag_meanings": " ".join(FLAGS.values())}
     data = {

@@ -27,7 +27,6 @@ Knows nothing of Snakemake; workflow/rules/tradeoff.smk calls :func:`plan` and
 """
 from __future__ import annotations
 
-import copy
 import json
 import math
 from dataclasses import dataclass, field
@@ -38,6 +37,7 @@ import xarray as xr
 
 from . import theory
 from .io import read_netcdf
+from .stability import _merge, _var as cf_variable
 from .study import _attrs, _run_provenance, convergence_scene, crest_errors, runup_scene
 
 PROPAGATION = "propagation"
@@ -64,15 +64,9 @@ class Entry:
     label: str = field(default="")
 
 
-def deep_merge(base: dict, overlay: dict) -> dict:
-    """``base`` with ``overlay`` written over it; nested dicts (ppe, wave) merged key by key."""
-    out = copy.deepcopy(base)
-    for key, value in (overlay or {}).items():
-        if isinstance(value, dict) and isinstance(out.get(key), dict):
-            out[key] = deep_merge(out[key], value)
-        else:
-            out[key] = copy.deepcopy(value)
-    return out
+# ``base`` with ``overlay`` written over it, nested dicts (ppe, wave) merged key by key: the
+# stability study's merge of scene keys, one function for both studies
+deep_merge = _merge
 
 
 def setting_label(setting: dict) -> str:
@@ -497,11 +491,7 @@ def gather_tradeoff(entries, paths=None, reference=None, config_text="") -> xr.D
     rel_p = np.array([relative_error(row["max_runup_particle"], rr) for row, rr in zip(rows, ref_rp)])
 
     def var(data, units, long_name, **kw):
-        attrs = {"long_name": long_name}
-        if units is not None:
-            attrs["units"] = units
-        attrs.update(kw)
-        return xr.Variable(("run",), data, attrs)
+        return cf_variable(("run",), data, units, long_name, **kw)
 
     def strings(values):
         return np.array([str(v) for v in values], dtype=str)
