@@ -56,6 +56,10 @@ runup_convergence:
   tests: [4, 5, 9, 10, 20, 21]
   spacings: [0.02, 0.01, 0.005]
   dt: 0.001
+  # A second series refines dt with dr at a constant dt/dr [s/m] (the Courant number of a
+  # given velocity held): dt = 0.002, 0.001, 0.0005 s, the 0.001 s runs shared with the
+  # series above; results/runup_convergence_courant.nc, drawn in the same figure.
+  dt_over_dr: 0.1
   t_end: auto
   stop: receded
 

@@ -170,14 +170,18 @@ def _per_test(estimates, attr):
     return np.array([getattr(e, attr) for e in estimates], float)
 
 
-def gather_runup_convergence(paths, cases, spacings, config_text="") -> xr.Dataset:
+def gather_runup_convergence(paths, cases, spacings, config_text="", steps=None,
+                             series="fixed time step") -> xr.Dataset:
     """results/runup_convergence.nc from the run files ``paths`` of the run-up convergence
     study, ordered test-major (for each case of ``cases``, one file per spacing of
     ``spacings``): per case and spacing the gauge's and the highest particle's maximum run-up
     and the run status; per case and measure the observed order, the Richardson-extrapolated
     R/d and its GCI band (:func:`grid_convergence`, from the completed runs), and Eq. 25 and
-    Hall & Watts (Eq. 24, 1:1 slope only) at the case's a/d. ValueError when a file does not
-    hold the case and spacing its place says."""
+    Hall & Watts (Eq. 24, 1:1 slope only) at the case's a/d. ``steps`` (optional, one per
+    spacing of ``spacings``) is the time step each spacing's runs must have been made with;
+    ``series`` names the refinement path in the file's attributes (for example "fixed time
+    step" or "constant dt/dr"). ValueError when a file does not hold the case, spacing and
+    step its place says."""
     spacings = np.asarray(spacings, float)
     n_t, n_h = len(cases), spacings.size
     if len(paths) != n_t * n_h:
@@ -195,6 +199,10 @@ def gather_runup_convergence(paths, cases, spacings, config_text="") -> xr.Datas
             if not (np.allclose(got[:3], want[:3], rtol=1e-9) and got[3] == want[3]):
                 raise ValueError(f"{path}: holds dr, d, a, slope = {got}, expected {want} "
                                  f"(test {case['test']})")
+            if steps is not None and not math.isclose(float(run.attrs.get("scene_dt", math.nan)),
+                                                      float(steps[j]), rel_tol=1e-9):
+                raise ValueError(f"{path}: made with dt = {run.attrs.get('scene_dt')} s, "
+                                 f"expected {steps[j]} s (test {case['test']})")
             runs[i][int(np.nonzero(order == j)[0][0])] = run
     dr = spacings[order]
     a = np.array([c["a"] for c in cases], float)
@@ -243,6 +251,7 @@ def gather_runup_convergence(paths, cases, spacings, config_text="") -> xr.Datas
                               flag_meanings="not_used used"),
         "n_particles": v(("test", "dr"), grid("n_particles", np.int32), "1", "particles in this run"),
         "wall_time_s": v(("test", "dr"), grid("wall_time_s"), "s", "wall-clock time of the run"),
+        "dt": v(("test", "dr"), grid("scene_dt", float, np.nan), "s", "time step of the run"),
     }
     for suffix, est, what in (("", gauge, "run-up gauge"), ("_particle", particle, "highest particle")):
         data.update({
@@ -298,6 +307,7 @@ def gather_runup_convergence(paths, cases, spacings, config_text="") -> xr.Datas
                       "Eng. 130, 078001; ASME V&V 20-2009; Hall, J. V. and Watts, G. M. (1953), "
                       "Beach Erosion Board TM-33",
         "n_completed": int(done.sum()), "n_runs": int(done.size),
+        "refinement_path": series,
     })
     _run_provenance(ds, [r for row in runs for r in row])
     return ds

@@ -122,12 +122,15 @@ def fig6(runup, stem):
     _save(fig, stem)
 
 
-def runup_convergence(conv, stem):
+def runup_convergence(conv, stem, courant=None):
     """R/d against particle spacing per case (results/runup_convergence.nc,
     :func:`isph.convergence.gather_runup_convergence`): the gauge and highest-particle run-ups,
     the Richardson curve f_ext + (f1 - f_ext) (dr / dr1)^p through the gauge's finest point,
     the extrapolated value at dr = 0 with its GCI band about the finest value, Eq. 25 and, on
-    the 1:1 slope, Hall & Watts. Not one of the paper's figures (not in FIGURE_SOURCES)."""
+    the 1:1 slope, Hall & Watts. ``courant``, a second series gathered the same way with dt
+    refined along with dr (results/runup_convergence_courant.nc), adds its gauge run-ups joined
+    by a line, and its extrapolation or finest value at dr = 0. Not one of the paper's figures
+    (not in FIGURE_SOURCES)."""
     from .convergence import FLAGS
 
     n = conv.sizes["test"]
@@ -143,8 +146,10 @@ def runup_convergence(conv, stem):
         c = conv.isel(test=k)
         done = c.status.values == "completed"
         marker, color = SLOPE_STYLE.get(str(c.slope.values), ("o", "C0"))
+        steps = np.unique(c.dt.values[np.isfinite(c.dt.values)]) if "dt" in c else []
         ax.plot(dr[done], c.runup_over_d.values[done], marker, color=color, ls="none",
-                label="ISPH, run-up gauge")
+                label="ISPH, run-up gauge" + (f", dt = {steps[0]:g} s" if len(steps) == 1
+                                              else ""))
         if (~done).any():
             ax.plot(dr[~done], c.runup_over_d.values[~done], marker, mfc="none", color=color,
                     ls="none", label="ISPH, diverged (until then)")
@@ -167,6 +172,23 @@ def runup_convergence(conv, stem):
             ax.plot([0.0], [f_ext], "*", color="k", ms=9,
                     label=(f"extrapolated {f_ext:.3f}" if extrapolated
                            else f"not extrapolated: finest {f_ext:.3f}"))
+        if courant is not None:
+            q = courant.sel(test=c.test)
+            qdone = q.status.values == "completed"
+            qdr = courant.dr.values
+            steps = ", ".join(f"{x:g}" for x in q.dt.values)
+            ax.plot(qdr[qdone], q.runup_over_d.values[qdone], "s-", mfc="none", color="0.35",
+                    lw=0.8, ms=5, label=f"ISPH gauge, dt = {steps} s")
+            if (~qdone).any():
+                ax.plot(qdr[~qdone], q.runup_over_d.values[~qdone], "s", mfc="none",
+                        color="r", ls="none", label="dt/dr series, diverged (until then)")
+            q_ext = float(q.runup_over_d_extrapolated)
+            if np.isfinite(q_ext):
+                q_flag = FLAGS[int(q.convergence_flag)]
+                ax.plot([0.0], [q_ext], "P", color="0.35", ms=7,
+                        label=(f"dt/dr series: extrapolated {q_ext:.3f}"
+                               if q_flag not in ("oscillatory", "divergent")
+                               else f"dt/dr series, {q_flag}: finest {q_ext:.3f}"))
         ax.axhline(float(c.paper_fit_runup_over_d), color="k", ls="--", lw=1,
                    label=f"Eq. 25: {float(c.paper_fit_runup_over_d):.3f}")
         hw = float(c.hall_watts_runup_over_d)

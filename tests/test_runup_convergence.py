@@ -15,7 +15,7 @@ import yaml
 
 from cf import cf_check
 from isph import convergence as cv
-from isph.io import write_netcdf
+from isph.io import read_netcdf, write_netcdf
 from isph.study import runup_convergence_cases, runup_convergence_scene, runup_scene
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -143,7 +143,7 @@ def test_schema_checks_the_section():
     study = yaml.safe_load((ROOT / "config.yaml").read_text())["runup_convergence"]
     jsonschema.validate(study, section)
     for bad in ({"spacings": [0.02, 0.01]}, {"tests": [4, 4]}, {"dr": 0.02}, {"t_end": "soon"},
-                {"stop": "never"}):
+                {"stop": "never"}, {"dt_over_dr": 0}, {"dt_over_dr": 2.0}):
         with pytest.raises(jsonschema.ValidationError):
             jsonschema.validate({**study, **bad}, section)
     assert "runup_convergence" not in schema["required"]  # optional: a config may leave it out
@@ -217,6 +217,38 @@ def test_gather_checks_each_file_is_the_case_it_stands_for(gathered):
         cv.gather_runup_convergence(swapped, CASES, SPACINGS)
 
 
+def test_gather_checks_the_time_step_of_each_spacing(gathered):
+    _, paths = gathered  # fake runs carry no scene_dt: any required step is refused
+    with pytest.raises(ValueError, match="dt"):
+        cv.gather_runup_convergence(paths, CASES, SPACINGS, steps=[0.002, 0.001, 0.0005])
+
+
+def test_courant_series_is_gathered_and_drawn(tmp_path):
+    from isph import plots
+
+    steps = {0.02: 0.002, 0.01: 0.001, 0.005: 0.0005}
+    paths = []
+    for case in CASES:
+        for dr in SPACINGS:
+            p = fake_run(tmp_path / f"c{case['test']:02d}_dr{dr:g}.nc", case, dr,
+                         0.7 - 5.0 * dr, 0.71 - 5.0 * dr)
+            ds = read_netcdf(p).load()
+            ds.attrs["scene_dt"] = steps[dr]
+            write_netcdf(ds, p)
+            paths.append(p)
+    ds = cv.gather_runup_convergence(paths, CASES, SPACINGS, steps=list(steps.values()),
+                                     series="constant dt/dr = 0.1 s/m")
+    assert ds.attrs["refinement_path"] == "constant dt/dr = 0.1 s/m"
+    assert ds.dt.values[0].tolist() == [0.002, 0.001, 0.0005]
+    assert float(ds.order_observed[0]) == pytest.approx(1.0, rel=1e-9)  # R/d linear in dr
+    assert float(ds.runup_over_d_extrapolated[0]) == pytest.approx(0.7, abs=1e-12)
+    errors, _ = cf_check(write_netcdf(ds, tmp_path / "courant.nc"), tmp_path)
+    assert errors == 0
+    fixed = cv.gather_runup_convergence(paths, CASES, SPACINGS)
+    plots.runup_convergence(fixed, tmp_path / "both", courant=ds)
+    assert (tmp_path / "both.png").stat().st_size > 5000
+
+
 def test_figure_is_drawn(gathered, tmp_path):
     from isph import plots
 
@@ -237,7 +269,11 @@ def planned(*targets):
 def test_target_plans_18_runs_and_all_none_of_them():
     jobs = planned("runup_convergence")
     assert jobs["runup_convergence_run"] == 18
+    # the constant dt/dr series: dt = 0.002 and 0.0005 s are its own runs (6 cases x 2), and
+    # dr = 0.01 m at dt = 0.001 s is the fixed series' run
+    assert jobs["runup_convergence_courant_run"] == 12
     assert jobs["gather_runup_convergence"] == jobs["figure_runup_convergence"] == 1
+    assert jobs["gather_runup_convergence_courant"] == 1
     assert "runup_case" not in jobs  # separate files from the main study's
     everything = planned()
     assert everything["runup_case"] == 21

@@ -15,6 +15,26 @@ RC_SPACINGS = {f"{dr:g}": dr for dr in RC["spacings"]} if RC else {}
 RC_RUNS = expand(
     "results/runs/runup_convergence/test{test}_dr{dr}.nc", test=RC_CASES, dr=RC_SPACINGS
 )
+# The second series (config dt_over_dr): dt refined with dr at a constant dt/dr, so that both
+# errors shrink together. A spacing whose step equals the fixed series' shares its run file.
+RC_CT = RC.get("dt_over_dr") if RC else None
+RC_CT_DT = {k: RC_CT * dr for k, dr in RC_SPACINGS.items()} if RC_CT else {}
+
+
+def rc_courant_run(test, dr):
+    if abs(RC_CT_DT[dr] - RC["dt"]) <= 1e-9 * RC["dt"]:
+        return f"results/runs/runup_convergence/test{test}_dr{dr}.nc"
+    return f"results/runs/runup_convergence_courant/test{test}_dr{dr}.nc"
+
+
+RC_CT_RUNS = [rc_courant_run(t, dr) for t in RC_CASES for dr in RC_SPACINGS] if RC_CT else []
+
+
+def rc_courant_scene(w):
+    return runup_convergence_scene(
+        RC_CASES[w.test], RC_SPACINGS[w.dr], {**RC, "dt": RC_CT_DT[w.dr]}, DEFAULTS
+    )
+
 
 
 rule runup_convergence:
@@ -22,6 +42,7 @@ rule runup_convergence:
         "results/runup_convergence.nc",
         "results/figures/runup_convergence.png",
         "results/figures/runup_convergence.pdf",
+        ["results/runup_convergence_courant.nc"] if RC_CT else [],
 
 
 rule runup_convergence_run:
@@ -50,6 +71,26 @@ rule runup_convergence_run:
         "../scripts/run_scene.py"
 
 
+rule runup_convergence_courant_run:
+    output:
+        "results/runs/runup_convergence_courant/test{test}_dr{dr}.nc",
+    params:
+        scene=rc_courant_scene,
+        solver=SOLVER,
+    threads: 1
+    resources:
+        mem_mb=lambda w: mem_mb(rc_courant_scene(w)),
+        runtime=lambda w: runtime_min(rc_courant_scene(w)),
+    conda:
+        "../envs/isph.yaml"
+    log:
+        "results/logs/runup_convergence_courant/test{test}_dr{dr}.log",
+    benchmark:
+        "results/benchmarks/runup_convergence_courant/test{test}_dr{dr}.tsv"
+    script:
+        "../scripts/run_scene.py"
+
+
 # test-major order (each case at every spacing), as isph.convergence.gather_runup_convergence
 # expects; it checks each file's case and spacing
 rule gather_runup_convergence:
@@ -61,6 +102,8 @@ rule gather_runup_convergence:
     params:
         cases=list(RC_CASES.values()),
         spacings=list(RC_SPACINGS.values()),
+        steps=[RC["dt"]] * len(RC_SPACINGS) if RC else [],
+        series="fixed time step",
         config_text=CONFIG_TEXT,
         code=code_hash("gather_runup_convergence.py"),
     conda:
@@ -71,9 +114,30 @@ rule gather_runup_convergence:
         "../scripts/gather_runup_convergence.py"
 
 
+rule gather_runup_convergence_courant:
+    input:
+        runs=RC_CT_RUNS,
+    output:
+        "results/runup_convergence_courant.nc",
+    params:
+        cases=list(RC_CASES.values()),
+        spacings=list(RC_SPACINGS.values()),
+        steps=list(RC_CT_DT.values()),
+        series=f"constant dt/dr = {RC_CT:g} s/m" if RC_CT else "",
+        config_text=CONFIG_TEXT,
+        code=code_hash("gather_runup_convergence.py"),
+    conda:
+        "../envs/isph.yaml"
+    log:
+        "results/logs/gather_runup_convergence_courant.log",
+    script:
+        "../scripts/gather_runup_convergence.py"
+
+
 rule figure_runup_convergence:
     input:
         "results/runup_convergence.nc",
+        ["results/runup_convergence_courant.nc"] if RC_CT else [],
     output:
         png="results/figures/runup_convergence.png",
         pdf="results/figures/runup_convergence.pdf",

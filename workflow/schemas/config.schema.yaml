@@ -78,6 +78,13 @@ properties:
         items: {type: number, exclusiveMinimum: 0, maximum: 0.1}
         description: at least three; the three finest completed runs give the order and GCI
       dt: {type: number, exclusiveMinimum: 0, maximum: 0.1}
+      dt_over_dr:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        description: >-
+          a second series with dt = dt_over_dr * dr [s/m] at each spacing (constant Courant
+          number), gathered into results/runup_convergence_courant.nc; absent = no second series
       t_end:
         oneOf:
           - {type: number, exclusiveMinimum: 0}
