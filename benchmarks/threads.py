@@ -9,11 +9,17 @@
 Each figure is the wall time of a whole `python -m isph run` process (compile or cache load
 included, as a user sees it), the median of ``--repeats`` rounds, in one sitting.
 
-    python benchmarks/threads.py [--repeats 3] [--out benchmarks/threads.txt]
+``--spin N ...`` repeats the table with libgomp's ``GOMP_SPINCOUNT=N`` in the runs'
+environment (0 is the package's default, passive waiting: a thread that finds no work sleeps
+at once; N > 0 spins about N / 100 microseconds first, then sleeps), so that the thread
+settings are compared in one sitting, variant by variant within each round.
+
+    python benchmarks/threads.py [--repeats 3] [--spin 0 ...] [--out benchmarks/threads.txt]
 """
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import subprocess
 import sys
@@ -37,17 +43,22 @@ def scene_file(folder, dr, t_end):
     return path
 
 
-def launch(scene, out, threads=None):
+def launch(scene, out, threads=None, spin=0):
     cmd = [sys.executable, "-m", "isph", "run", str(scene), "-o", str(out), "--quiet"]
     if threads:
         cmd += ["--threads", str(threads)]
-    return subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    env = dict(os.environ)
+    env.pop("GOMP_SPINCOUNT", None)
+    if spin:
+        env["GOMP_SPINCOUNT"] = str(spin)
+    return subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
 
 
-def timed(scene, folder, threads=None, pair=False):
+def timed(scene, folder, threads=None, pair=False, spin=0):
     """Wall time [s] of one run, or of each of two started together (their mean)."""
     t0 = time.perf_counter()
-    procs = [launch(scene, Path(folder) / f"o{k}.nc", threads) for k in range(2 if pair else 1)]
+    procs = [launch(scene, Path(folder) / f"o{k}.nc", threads, spin)
+             for k in range(2 if pair else 1)]
     ends = []
     for p in procs:
         p.wait()
@@ -57,37 +68,51 @@ def timed(scene, folder, threads=None, pair=False):
     return statistics.mean(ends)
 
 
+RUNS = [("big, 1 thread", "big", {"threads": 1}),
+        ("big, 2 threads", "big", {"threads": 2}),
+        ("small, default, alone", "small", {}),
+        ("small, default, two side by side", "small", {"pair": True}),
+        ("big, default, alone", "big", {}),
+        ("big, default, two side by side", "big", {"pair": True})]
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--spin", type=int, nargs="*", default=[0],
+                    help="GOMP_SPINCOUNT values to compare (0: passive waiting, the default)")
+    ap.add_argument("--big-only", action="store_true",
+                    help="only the big run's rows (and no summary of the small runs)")
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "threads.txt"))
     args = ap.parse_args()
+    runs = [r for r in RUNS if not (args.big_only and r[1] == "small")]
+    times = {(spin, label): [] for spin in args.spin for label, _, _ in runs}
     with tempfile.TemporaryDirectory() as folder:
-        big = scene_file(folder, 0.005, 0.2)
-        small = scene_file(folder, 0.02, 0.3)
-        timed(small, folder)  # compile once, so that every timed run loads the cache
-        rows = []
-        for label, scene, kw in [("big, 1 thread", big, {"threads": 1}),
-                                 ("big, 2 threads", big, {"threads": 2}),
-                                 ("small, default, alone", small, {}),
-                                 ("small, default, two side by side", small, {"pair": True}),
-                                 ("big, default, alone", big, {}),
-                                 ("big, default, two side by side", big, {"pair": True})]:
-            times = [timed(scene, folder, **kw) for _ in range(args.repeats)]
-            rows.append((label, statistics.median(times), min(times), max(times)))
-            print(f"{label:34s} median {rows[-1][1]:7.2f} s  (min {rows[-1][2]:.2f}, max "
-                  f"{rows[-1][3]:.2f})", flush=True)
-    t = {r[0]: r[1] for r in rows}
-    lines = ["| run | wall, median [s] | min | max |", "| --- | --- | --- | --- |"]
-    lines += [f"| {r[0]} | {r[1]:.2f} | {r[2]:.2f} | {r[3]:.2f} |" for r in rows]
-    lines += ["",
-              f"second thread on the big run: {t['big, 1 thread'] / t['big, 2 threads']:.2f} "
-              "times the speed of one",
-              f"small runs side by side: each takes {t['small, default, two side by side'] / t['small, default, alone']:.2f} "
-              "times as long as alone",
-              f"big runs side by side: each takes {t['big, default, two side by side'] / t['big, default, alone']:.2f} "
-              "times as long as alone"]
-    print("\n".join(lines[-3:]))
+        scenes = {"big": scene_file(folder, 0.005, 0.2), "small": scene_file(folder, 0.02, 0.3)}
+        timed(scenes["small"], folder)  # compile once, so that every timed run loads the cache
+        for _ in range(args.repeats):  # rounds, each variant in turn: drift hits all alike
+            for label, scene, kw in runs:
+                for spin in args.spin:
+                    times[spin, label].append(timed(scenes[scene], folder, spin=spin, **kw))
+                    print(f"spin {spin:>7d}  {label:34s} {times[spin, label][-1]:7.2f} s",
+                          flush=True)
+    lines = ["| waiting | run | wall, median [s] | min | max |", "| --- | --- | --- | --- | --- |"]
+    summary = []
+    for spin in args.spin:
+        wait = "passive (default)" if spin == 0 else f"GOMP_SPINCOUNT={spin}"
+        med = {label: statistics.median(times[spin, label]) for label, _, _ in runs}
+        lines += [f"| {wait} | {label} | {med[label]:.2f} | {min(times[spin, label]):.2f} | "
+                  f"{max(times[spin, label]):.2f} |" for label, _, _ in runs]
+        small = ("" if args.big_only else
+                 f"each small run takes {med['small, default, two side by side'] / med['small, default, alone']:.2f}"
+                 " and ")
+        summary += [f"{wait}: second thread on the big run "
+                    f"{med['big, 1 thread'] / med['big, 2 threads']:.2f} times the speed of one; "
+                    f"side by side {small}each big run "
+                    f"{med['big, default, two side by side'] / med['big, default, alone']:.2f} "
+                    "times as long as alone"]
+    lines += [""] + summary
+    print("\n".join(summary))
     Path(args.out).write_text("\n".join(lines) + "\n")
 
 
