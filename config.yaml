@@ -56,10 +56,11 @@ runup_convergence:
   tests: [4, 5, 9, 10, 20, 21]
   spacings: [0.02, 0.01, 0.005]
   dt: 0.001
-  # A second series refines dt with dr at a constant dt/dr [s/m] (the Courant number of a
-  # given velocity held): dt = 0.002, 0.001, 0.0005 s, the 0.001 s runs shared with the
-  # series above; results/runup_convergence_courant.nc, drawn in the same figure.
-  dt_over_dr: 0.1
+  # Series that refine dt with dr at a constant dt/dr [s/m] (the Courant number of a given
+  # velocity held): 0.1 gives dt = 0.002, 0.001, 0.0005 s and 0.05 gives 0.001, 0.0005,
+  # 0.00025 s; a run at the fixed dt above, or at another series' step, is shared.
+  # results/runup_convergence_courant.nc, drawn in the same figure.
+  dt_over_dr: [0.1, 0.05]
   t_end: auto
   stop: receded
 

@@ -311,3 +311,38 @@ def gather_runup_convergence(paths, cases, spacings, config_text="", steps=None,
     })
     _run_provenance(ds, [r for row in runs for r in row])
     return ds
+
+
+# Variables that describe a case, not a run: the same in every series.
+_CASE_VARIABLES = ("a", "d", "a_over_d", "slope", "slope_deg", "paper_fit_runup_over_d",
+                   "hall_watts_runup_over_d")
+
+
+def gather_runup_convergence_series(paths, cases, spacings, ratios, config_text="") -> xr.Dataset:
+    """results/runup_convergence_courant.nc: one :func:`gather_runup_convergence` per ratio of
+    ``ratios`` (dt = ratio * dr at each spacing [s/m]), along a ``dt_over_dr`` dimension.
+    ``paths`` is ratio-major, each ratio's runs ordered as that function expects; each run's
+    step is checked."""
+    n = len(cases) * len(spacings)
+    if len(paths) != n * len(ratios):
+        raise ValueError(f"expected {len(ratios)} series x {n} run files, got {len(paths)}")
+    parts = [gather_runup_convergence(paths[k * n:(k + 1) * n], cases, spacings, config_text,
+                                      steps=[q * dr for dr in spacings],
+                                      series=f"constant dt/dr = {q:g} s/m")
+             for k, q in enumerate(ratios)]
+    per_series = [v for v in parts[0].data_vars if v not in _CASE_VARIABLES]
+    ratio = xr.DataArray(np.asarray(ratios, float), dims="dt_over_dr",
+                         attrs={"long_name": "time step over particle spacing of the series",
+                                "units": "s m-1"})
+    ds = xr.concat(parts, dim=ratio, data_vars=per_series, coords="minimal",
+                   compat="override", combine_attrs="override")
+    ds.attrs.update({
+        "refinement_path": "dt refined with dr at a constant dt/dr, one series per dt_over_dr",
+        "n_completed": int(sum(p.attrs["n_completed"] for p in parts)),
+        "n_runs": int(sum(p.attrs["n_runs"] for p in parts)),
+        "run_isph_versions": ", ".join(sorted({v for p in parts
+                                               for v in p.attrs["run_isph_versions"].split(", ")})),
+        "run_git_commits": ", ".join(sorted({v for p in parts
+                                             for v in p.attrs["run_git_commits"].split(", ")})),
+    })
+    return ds

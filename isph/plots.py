@@ -127,10 +127,10 @@ def runup_convergence(conv, stem, courant=None):
     :func:`isph.convergence.gather_runup_convergence`): the gauge and highest-particle run-ups,
     the Richardson curve f_ext + (f1 - f_ext) (dr / dr1)^p through the gauge's finest point,
     the extrapolated value at dr = 0 with its GCI band about the finest value, Eq. 25 and, on
-    the 1:1 slope, Hall & Watts. ``courant``, a second series gathered the same way with dt
-    refined along with dr (results/runup_convergence_courant.nc), adds its gauge run-ups joined
-    by a line, and its extrapolation or finest value at dr = 0. Not one of the paper's figures
-    (not in FIGURE_SOURCES)."""
+    the 1:1 slope, Hall & Watts. ``courant``, the series with dt refined along with dr
+    (results/runup_convergence_courant.nc, one per dt_over_dr), adds each series' gauge
+    run-ups joined by a line, and its extrapolation or finest value at dr = 0. Not one of the
+    paper's figures (not in FIGURE_SOURCES)."""
     from .convergence import FLAGS
 
     n = conv.sizes["test"]
@@ -172,23 +172,26 @@ def runup_convergence(conv, stem, courant=None):
             ax.plot([0.0], [f_ext], "*", color="k", ms=9,
                     label=(f"extrapolated {f_ext:.3f}" if extrapolated
                            else f"not extrapolated: finest {f_ext:.3f}"))
-        if courant is not None:
-            q = courant.sel(test=c.test)
+        series = ([] if courant is None else
+                  [courant.sel(test=c.test, dt_over_dr=r) for r in courant.dt_over_dr.values]
+                  if "dt_over_dr" in courant.dims else [courant.sel(test=c.test)])
+        for s_k, q in enumerate(series):
             qdone = q.status.values == "completed"
             qdr = courant.dr.values
+            shade, mark = ("0.35", "s") if s_k % 2 == 0 else ("0.6", "D")
             steps = ", ".join(f"{x:g}" for x in q.dt.values)
-            ax.plot(qdr[qdone], q.runup_over_d.values[qdone], "s-", mfc="none", color="0.35",
-                    lw=0.8, ms=5, label=f"ISPH gauge, dt = {steps} s")
+            ax.plot(qdr[qdone], q.runup_over_d.values[qdone], mark + "-", mfc="none",
+                    color=shade, lw=0.8, ms=5, label=f"ISPH gauge, dt = {steps} s")
             if (~qdone).any():
-                ax.plot(qdr[~qdone], q.runup_over_d.values[~qdone], "s", mfc="none",
-                        color="r", ls="none", label="dt/dr series, diverged (until then)")
+                ax.plot(qdr[~qdone], q.runup_over_d.values[~qdone], mark, mfc="none",
+                        color="r", ls="none", label="diverged (until then)")
             q_ext = float(q.runup_over_d_extrapolated)
             if np.isfinite(q_ext):
                 q_flag = FLAGS[int(q.convergence_flag)]
-                ax.plot([0.0], [q_ext], "P", color="0.35", ms=7,
-                        label=(f"dt/dr series: extrapolated {q_ext:.3f}"
+                ax.plot([0.0], [q_ext], "P", color=shade, ms=7,
+                        label=(f"that series: extrapolated {q_ext:.3f}"
                                if q_flag not in ("oscillatory", "divergent")
-                               else f"dt/dr series, {q_flag}: finest {q_ext:.3f}"))
+                               else f"that series, {q_flag}: finest {q_ext:.3f}"))
         ax.axhline(float(c.paper_fit_runup_over_d), color="k", ls="--", lw=1,
                    label=f"Eq. 25: {float(c.paper_fit_runup_over_d):.3f}")
         hw = float(c.hall_watts_runup_over_d)

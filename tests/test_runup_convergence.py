@@ -143,7 +143,7 @@ def test_schema_checks_the_section():
     study = yaml.safe_load((ROOT / "config.yaml").read_text())["runup_convergence"]
     jsonschema.validate(study, section)
     for bad in ({"spacings": [0.02, 0.01]}, {"tests": [4, 4]}, {"dr": 0.02}, {"t_end": "soon"},
-                {"stop": "never"}, {"dt_over_dr": 0}, {"dt_over_dr": 2.0}):
+                {"stop": "never"}, {"dt_over_dr": 0}, {"dt_over_dr": 2.0}, {"dt_over_dr": [0.1, 0.1]}):
         with pytest.raises(jsonschema.ValidationError):
             jsonschema.validate({**study, **bad}, section)
     assert "runup_convergence" not in schema["required"]  # optional: a config may leave it out
@@ -223,28 +223,35 @@ def test_gather_checks_the_time_step_of_each_spacing(gathered):
         cv.gather_runup_convergence(paths, CASES, SPACINGS, steps=[0.002, 0.001, 0.0005])
 
 
-def test_courant_series_is_gathered_and_drawn(tmp_path):
+def test_courant_series_are_gathered_and_drawn(tmp_path):
     from isph import plots
 
-    steps = {0.02: 0.002, 0.01: 0.001, 0.005: 0.0005}
+    ratios = [0.1, 0.05]
     paths = []
-    for case in CASES:
-        for dr in SPACINGS:
-            p = fake_run(tmp_path / f"c{case['test']:02d}_dr{dr:g}.nc", case, dr,
-                         0.7 - 5.0 * dr, 0.71 - 5.0 * dr)
-            ds = read_netcdf(p).load()
-            ds.attrs["scene_dt"] = steps[dr]
-            write_netcdf(ds, p)
-            paths.append(p)
-    ds = cv.gather_runup_convergence(paths, CASES, SPACINGS, steps=list(steps.values()),
-                                     series="constant dt/dr = 0.1 s/m")
-    assert ds.attrs["refinement_path"] == "constant dt/dr = 0.1 s/m"
-    assert ds.dt.values[0].tolist() == [0.002, 0.001, 0.0005]
-    assert float(ds.order_observed[0]) == pytest.approx(1.0, rel=1e-9)  # R/d linear in dr
-    assert float(ds.runup_over_d_extrapolated[0]) == pytest.approx(0.7, abs=1e-12)
+    for q in ratios:  # ratio-major, then test-major
+        for case in CASES:
+            for dr in SPACINGS:
+                p = fake_run(tmp_path / f"c{case['test']:02d}_dr{dr:g}_dt{q * dr:g}.nc", case,
+                             dr, 0.7 - 5.0 * dr - q * dr, 0.71 - 5.0 * dr)
+                ds = read_netcdf(p).load()
+                ds.attrs["scene_dt"] = q * dr
+                write_netcdf(ds, p)
+                paths.append(p)
+    ds = cv.gather_runup_convergence_series(paths, CASES, SPACINGS, ratios)
+    assert ds.dt_over_dr.values.tolist() == ratios
+    assert ds.runup_over_d.dims == ("dt_over_dr", "test", "dr")
+    assert ds.a.dims == ("test",)  # a case's description is not repeated per series
+    assert ds.dt.sel(dt_over_dr=0.1).values[0].tolist() == pytest.approx([0.002, 0.001, 0.0005])
+    for q in ratios:  # R/d = 0.7 - (5 + q) dr: first order, limit 0.7
+        s = ds.sel(dt_over_dr=q)
+        assert float(s.order_observed[0]) == pytest.approx(1.0, rel=1e-9)
+        assert float(s.runup_over_d_extrapolated[0]) == pytest.approx(0.7, abs=1e-12)
+    assert ds.attrs["n_runs"] == len(paths)
     errors, _ = cf_check(write_netcdf(ds, tmp_path / "courant.nc"), tmp_path)
     assert errors == 0
-    fixed = cv.gather_runup_convergence(paths, CASES, SPACINGS)
+    with pytest.raises(ValueError, match="dt"):  # the series' steps swapped
+        cv.gather_runup_convergence_series(paths, CASES, SPACINGS, ratios[::-1])
+    fixed = cv.gather_runup_convergence(paths[:9], CASES, SPACINGS)
     plots.runup_convergence(fixed, tmp_path / "both", courant=ds)
     assert (tmp_path / "both.png").stat().st_size > 5000
 
@@ -269,9 +276,10 @@ def planned(*targets):
 def test_target_plans_18_runs_and_all_none_of_them():
     jobs = planned("runup_convergence")
     assert jobs["runup_convergence_run"] == 18
-    # the constant dt/dr series: dt = 0.002 and 0.0005 s are its own runs (6 cases x 2), and
-    # dr = 0.01 m at dt = 0.001 s is the fixed series' run
-    assert jobs["runup_convergence_courant_run"] == 12
+    # the constant dt/dr series: at 0.1 s/m dt = 0.002 and 0.0005 s are its own runs and
+    # dr = 0.01 m at dt = 0.001 s is the fixed series' run; at 0.05 s/m dr = 0.02 m at 0.001 s
+    # is shared, dr = 0.01 and 0.005 m at 0.0005 and 0.00025 s are new (6 cases x 4)
+    assert jobs["runup_convergence_courant_run"] == 24
     assert jobs["gather_runup_convergence"] == jobs["figure_runup_convergence"] == 1
     assert jobs["gather_runup_convergence_courant"] == 1
     assert "runup_case" not in jobs  # separate files from the main study's

@@ -15,26 +15,30 @@ RC_SPACINGS = {f"{dr:g}": dr for dr in RC["spacings"]} if RC else {}
 RC_RUNS = expand(
     "results/runs/runup_convergence/test{test}_dr{dr}.nc", test=RC_CASES, dr=RC_SPACINGS
 )
-# The second series (config dt_over_dr): dt refined with dr at a constant dt/dr, so that both
-# errors shrink together. A spacing whose step equals the fixed series' shares its run file.
-RC_CT = RC.get("dt_over_dr") if RC else None
-RC_CT_DT = {k: RC_CT * dr for k, dr in RC_SPACINGS.items()} if RC_CT else {}
+# Series that refine dt with dr (config dt_over_dr, one ratio or a list): dt = ratio * dr, so
+# that both errors shrink together. A run whose step equals the fixed series' shares its file;
+# the others are named by spacing and step, so that two ratios share a run where they meet.
+_ct = RC.get("dt_over_dr") if RC else None
+RC_RATIOS = ([_ct] if isinstance(_ct, (int, float)) else list(_ct)) if _ct else []
 
 
-def rc_courant_run(test, dr):
-    if abs(RC_CT_DT[dr] - RC["dt"]) <= 1e-9 * RC["dt"]:
+def rc_series_run(test, dr, ratio):
+    dt = ratio * RC_SPACINGS[dr]
+    if abs(dt - RC["dt"]) <= 1e-9 * RC["dt"]:
         return f"results/runs/runup_convergence/test{test}_dr{dr}.nc"
-    return f"results/runs/runup_convergence_courant/test{test}_dr{dr}.nc"
+    return f"results/runs/runup_convergence_courant/test{test}_dr{dr}_dt{dt:g}.nc"
 
 
-RC_CT_RUNS = [rc_courant_run(t, dr) for t in RC_CASES for dr in RC_SPACINGS] if RC_CT else []
+RC_CT_RUNS = {
+    ratio: [rc_series_run(t, dr, ratio) for t in RC_CASES for dr in RC_SPACINGS]
+    for ratio in RC_RATIOS
+}
 
 
 def rc_courant_scene(w):
     return runup_convergence_scene(
-        RC_CASES[w.test], RC_SPACINGS[w.dr], {**RC, "dt": RC_CT_DT[w.dr]}, DEFAULTS
+        RC_CASES[w.test], RC_SPACINGS[w.dr], {**RC, "dt": float(w.dt)}, DEFAULTS
     )
-
 
 
 rule runup_convergence:
@@ -42,7 +46,7 @@ rule runup_convergence:
         "results/runup_convergence.nc",
         "results/figures/runup_convergence.png",
         "results/figures/runup_convergence.pdf",
-        ["results/runup_convergence_courant.nc"] if RC_CT else [],
+        ["results/runup_convergence_courant.nc"] if RC_RATIOS else [],
 
 
 rule runup_convergence_run:
@@ -73,7 +77,7 @@ rule runup_convergence_run:
 
 rule runup_convergence_courant_run:
     output:
-        "results/runs/runup_convergence_courant/test{test}_dr{dr}.nc",
+        "results/runs/runup_convergence_courant/test{test}_dr{dr}_dt{dt}.nc",
     params:
         scene=rc_courant_scene,
         solver=SOLVER,
@@ -84,9 +88,9 @@ rule runup_convergence_courant_run:
     conda:
         "../envs/isph.yaml"
     log:
-        "results/logs/runup_convergence_courant/test{test}_dr{dr}.log",
+        "results/logs/runup_convergence_courant/test{test}_dr{dr}_dt{dt}.log",
     benchmark:
-        "results/benchmarks/runup_convergence_courant/test{test}_dr{dr}.tsv"
+        "results/benchmarks/runup_convergence_courant/test{test}_dr{dr}_dt{dt}.tsv"
     script:
         "../scripts/run_scene.py"
 
@@ -103,7 +107,6 @@ rule gather_runup_convergence:
         cases=list(RC_CASES.values()),
         spacings=list(RC_SPACINGS.values()),
         steps=[RC["dt"]] * len(RC_SPACINGS) if RC else [],
-        series="fixed time step",
         config_text=CONFIG_TEXT,
         code=code_hash("gather_runup_convergence.py"),
     conda:
@@ -114,30 +117,30 @@ rule gather_runup_convergence:
         "../scripts/gather_runup_convergence.py"
 
 
+# every ratio's series in one file, along a series dimension
 rule gather_runup_convergence_courant:
     input:
-        runs=RC_CT_RUNS,
+        runs=[path for ratio in RC_RATIOS for path in RC_CT_RUNS[ratio]],
     output:
         "results/runup_convergence_courant.nc",
     params:
         cases=list(RC_CASES.values()),
         spacings=list(RC_SPACINGS.values()),
-        steps=list(RC_CT_DT.values()),
-        series=f"constant dt/dr = {RC_CT:g} s/m" if RC_CT else "",
+        ratios=RC_RATIOS,
         config_text=CONFIG_TEXT,
-        code=code_hash("gather_runup_convergence.py"),
+        code=code_hash("gather_runup_convergence_courant.py"),
     conda:
         "../envs/isph.yaml"
     log:
         "results/logs/gather_runup_convergence_courant.log",
     script:
-        "../scripts/gather_runup_convergence.py"
+        "../scripts/gather_runup_convergence_courant.py"
 
 
 rule figure_runup_convergence:
     input:
         "results/runup_convergence.nc",
-        ["results/runup_convergence_courant.nc"] if RC_CT else [],
+        ["results/runup_convergence_courant.nc"] if RC_RATIOS else [],
     output:
         png="results/figures/runup_convergence.png",
         pdf="results/figures/runup_convergence.pdf",

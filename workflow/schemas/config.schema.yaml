@@ -79,12 +79,15 @@ properties:
         description: at least three; the three finest completed runs give the order and GCI
       dt: {type: number, exclusiveMinimum: 0, maximum: 0.1}
       dt_over_dr:
-        type: number
-        exclusiveMinimum: 0
-        maximum: 1
         description: >-
-          a second series with dt = dt_over_dr * dr [s/m] at each spacing (constant Courant
-          number), gathered into results/runup_convergence_courant.nc; absent = no second series
+          series with dt = dt_over_dr * dr [s/m] at each spacing (a constant Courant number),
+          one ratio or a list, gathered into results/runup_convergence_courant.nc; absent = none
+        oneOf:
+          - {type: number, exclusiveMinimum: 0, maximum: 1}
+          - type: array
+            minItems: 1
+            uniqueItems: true
+            items: {type: number, exclusiveMinimum: 0, maximum: 1}
       t_end:
         oneOf:
           - {type: number, exclusiveMinimum: 0}

@@ -1,6 +1,5 @@
-"""Gather one series of the run-up convergence runs (results/runup_convergence.nc at a fixed
-time step, results/runup_convergence_courant.nc at a constant dt/dr) with the observed order,
-Richardson extrapolation and GCI per case (isph.convergence)."""
+"""Gather the run-up convergence runs at the fixed time step into results/runup_convergence.nc
+(observed order, Richardson extrapolation and GCI per case; isph.convergence)."""
 import sys
 
 from isph.convergence import FLAGS, gather_runup_convergence
@@ -10,10 +9,9 @@ sm = snakemake  # noqa: F821 (injected by Snakemake)
 with open(sm.log[0], "w") as log:
     sys.stderr = log  # a failure's traceback goes to the rule's log
     ds = gather_runup_convergence(sm.input.runs, sm.params.cases, sm.params.spacings,
-                                  sm.params.config_text, steps=sm.params.steps,
-                                  series=sm.params.series)
+                                  sm.params.config_text, steps=sm.params.steps)
     write_netcdf(ds, sm.output[0])
-    log.write(f"{sm.params.series}: dt {sm.params.steps} s\n")
+    log.write(f"{ds.attrs['refinement_path']}: dt {sm.params.steps} s\n")
     log.writelines(f"test {test}: R/d {ds.runup_over_d.values[k].round(4).tolist()} at dr "
                    f"{ds.dr.values.tolist()}, p = {float(ds.order_observed[k]):.3g}, extrapolated "
                    f"{float(ds.runup_over_d_extrapolated[k]):.4f}, GCI {float(ds.gci_fine[k]):.3g} "
