@@ -3,42 +3,7 @@
 # Richardson extrapolation, GCI; isph.convergence) with its figure. Not part of `all`:
 # `snakemake -j2 runup_convergence`. The dr = 0.02 m runs are separate files from the main
 # study's (same scene but for its name), so this target never touches results/runs/runup/.
-from isph.study import runup_convergence_cases, runup_convergence_scene
-
-RC = config.get("runup_convergence")
-RC_CASES = (
-    {f"{c['test']:02d}": c for c in runup_convergence_cases(RC, config["runup"]["cases"])}
-    if RC
-    else {}
-)
-RC_SPACINGS = {f"{dr:g}": dr for dr in RC["spacings"]} if RC else {}
-RC_RUNS = expand(
-    "results/runs/runup_convergence/test{test}_dr{dr}.nc", test=RC_CASES, dr=RC_SPACINGS
-)
-# Series that refine dt with dr (config dt_over_dr, one ratio or a list): dt = ratio * dr, so
-# that both errors shrink together. A run whose step equals the fixed series' shares its file;
-# the others are named by spacing and step, so that two ratios share a run where they meet.
-_ct = RC.get("dt_over_dr") if RC else None
-RC_RATIOS = ([_ct] if isinstance(_ct, (int, float)) else list(_ct)) if _ct else []
-
-
-def rc_series_run(test, dr, ratio):
-    dt = ratio * RC_SPACINGS[dr]
-    if abs(dt - RC["dt"]) <= 1e-9 * RC["dt"]:
-        return f"results/runs/runup_convergence/test{test}_dr{dr}.nc"
-    return f"results/runs/runup_convergence_courant/test{test}_dr{dr}_dt{dt:g}.nc"
-
-
-RC_CT_RUNS = {
-    ratio: [rc_series_run(t, dr, ratio) for t in RC_CASES for dr in RC_SPACINGS]
-    for ratio in RC_RATIOS
-}
-
-
-def rc_courant_scene(w):
-    return runup_convergence_scene(
-        RC_CASES[w.test], RC_SPACINGS[w.dr], {**RC, "dt": float(w.dt)}, DEFAULTS
-    )
+# The study's settings, file lists and scene helpers are in common.smk.
 
 
 rule runup_convergence:
