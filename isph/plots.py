@@ -134,9 +134,11 @@ def runup_convergence(conv, stem, courant=None):
     from .convergence import FLAGS
 
     n = conv.sizes["test"]
-    ncol = min(3, n)
+    # two panels a row, each legend beside its panel: with the dt/dr series a legend holds a
+    # dozen entries, which inside the axes would hide the points
+    ncol = min(2, n)
     nrow = -(-n // ncol)
-    fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 3.4 * nrow), squeeze=False,
+    fig, axes = plt.subplots(nrow, ncol, figsize=(7.6 * ncol, 3.4 * nrow), squeeze=False,
                              layout="constrained")
     dr = conv.dr.values
     for k, ax in enumerate(axes.flat):
@@ -201,9 +203,10 @@ def runup_convergence(conv, stem, courant=None):
         ax.set_title(f"test {int(c.test)}: {c.slope.values}, a/d = {float(c.a_over_d):.2g} "
                      f"(p obs. {float(c.order_observed):.2f}, {flag})", fontsize=9)
         ax.set_xlim(-0.06 * dr.max(), 1.06 * dr.max())
+        ax.set_xticks(np.concatenate([[0.0], np.sort(dr)]))
         ax.set_xlabel("particle spacing dr [m]")
         ax.set_ylabel("relative run-up R/d [-]")
-        ax.legend(fontsize=6.5, loc="best")
+        ax.legend(fontsize=6.5, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
     fig.suptitle(f"Run-up convergence with particle spacing, d = "
                  f"{', '.join(f'{v:g}' for v in np.unique(conv.d.values))} m: Richardson "
                  f"extrapolation to dr = 0 and Roache's GCI")
