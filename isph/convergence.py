@@ -58,6 +58,8 @@ EQUAL_RTOL = 1e-9  # differences below this fraction of |f| count as zero (conve
 FLAGS = {0: "monotone", 1: "oscillatory", 2: "divergent", 3: "order_out_of_range",
          4: "converged", 5: "too_few_runs"}
 MONOTONE, OSCILLATORY, DIVERGENT, OUT_OF_RANGE, CONVERGED, TOO_FEW = range(6)
+# flags whose finest value stands unextrapolated (module docstring)
+NOT_EXTRAPOLATED = frozenset({OSCILLATORY, DIVERGENT})
 
 
 @dataclass(frozen=True)
@@ -160,7 +162,7 @@ def grid_convergence(spacings, values, formal_order=FORMAL_ORDER, order_range=OR
         flag = MONOTONE
     p, fs = (p_obs, SAFETY_FACTOR) if flag == MONOTONE else (formal_order, SAFETY_FACTOR_FALLBACK)
     denom = r21 ** p - 1.0
-    f_ext = f1 if flag in (OSCILLATORY, DIVERGENT) else f1 + (f1 - f2) / denom
+    f_ext = f1 if flag in NOT_EXTRAPOLATED else f1 + (f1 - f2) / denom
     u = fs * abs(f1 - f2) / denom
     gci = u / abs(f1) if f1 != 0 else (0.0 if u == 0 else math.inf)
     return GridConvergence(float(p_obs), float(p), fs, float(f_ext), float(gci), float(u), f1, flag)

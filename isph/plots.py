@@ -131,7 +131,7 @@ def runup_convergence(conv, stem, courant=None):
     (results/runup_convergence_courant.nc, one per dt_over_dr), adds each series' gauge
     run-ups joined by a line, and its extrapolation or finest value at dr = 0. Not one of the
     paper's figures (not in FIGURE_SOURCES)."""
-    from .convergence import FLAGS
+    from .convergence import FLAGS, NOT_EXTRAPOLATED
 
     n = conv.sizes["test"]
     # two panels a row, each legend beside its panel: with the dt/dr series a legend holds a
@@ -162,15 +162,14 @@ def runup_convergence(conv, stem, courant=None):
         if np.isfinite(f_ext):
             h1 = float(dr[done].min())
             x = np.linspace(0.0, dr.max(), 100)
-            if np.isfinite(p) and FLAGS[int(c.convergence_flag)] not in ("oscillatory",
-                                                                          "divergent"):
+            extrapolated = int(c.convergence_flag) not in NOT_EXTRAPOLATED
+            if np.isfinite(p) and extrapolated:
                 fallback = int(c.convergence_flag) != 0  # the formal order, not the observed
                 ax.plot(x, f_ext + (f1 - f_ext) * (x / h1) ** p, ":" if fallback else "-",
                         color=color, lw=1, label=f"Richardson, p = {p:.2f}"
                         + (" (formal, fallback)" if fallback else ""))
             ax.errorbar([0.0], [f1], yerr=[[u], [u]], fmt="none", ecolor="k", capsize=4,
                         label=f"GCI band, {float(c.gci_fine):.1%} (Fs = {float(c.safety_factor):g})")
-            extrapolated = FLAGS[int(c.convergence_flag)] not in ("oscillatory", "divergent")
             ax.plot([0.0], [f_ext], "*", color="k", ms=9,
                     label=(f"extrapolated {f_ext:.3f}" if extrapolated
                            else f"not extrapolated: finest {f_ext:.3f}"))
@@ -181,19 +180,19 @@ def runup_convergence(conv, stem, courant=None):
             qdone = q.status.values == "completed"
             qdr = courant.dr.values
             shade, mark = ("0.35", "s") if s_k % 2 == 0 else ("0.6", "D")
-            steps = ", ".join(f"{x:g}" for x in q.dt.values)
+            q_steps = ", ".join(f"{x:g}" for x in q.dt.values)
             ax.plot(qdr[qdone], q.runup_over_d.values[qdone], mark + "-", mfc="none",
-                    color=shade, lw=0.8, ms=5, label=f"ISPH gauge, dt = {steps} s")
+                    color=shade, lw=0.8, ms=5, label=f"ISPH gauge, dt = {q_steps} s")
             if (~qdone).any():
                 ax.plot(qdr[~qdone], q.runup_over_d.values[~qdone], mark, mfc="none",
                         color="r", ls="none", label="diverged (until then)")
             q_ext = float(q.runup_over_d_extrapolated)
             if np.isfinite(q_ext):
-                q_flag = FLAGS[int(q.convergence_flag)]
+                q_flag = int(q.convergence_flag)
                 ax.plot([0.0], [q_ext], "P", color=shade, ms=7,
                         label=(f"that series: extrapolated {q_ext:.3f}"
-                               if q_flag not in ("oscillatory", "divergent")
-                               else f"that series, {q_flag}: finest {q_ext:.3f}"))
+                               if q_flag not in NOT_EXTRAPOLATED
+                               else f"that series, {FLAGS[q_flag]}: finest {q_ext:.3f}"))
         ax.axhline(float(c.paper_fit_runup_over_d), color="k", ls="--", lw=1,
                    label=f"Eq. 25: {float(c.paper_fit_runup_over_d):.3f}")
         hw = float(c.hall_watts_runup_over_d)

@@ -143,10 +143,8 @@ def rc_series_run(test, dr, ratio):
     return f"results/runs/runup_convergence_courant/test{test}_dr{dr}_dt{dt:g}.nc"
 
 
-RC_CT_RUNS = {
-    ratio: [rc_series_run(t, dr, ratio) for t in RC_CASES for dr in RC_SPACINGS]
-    for ratio in RC_RATIOS
-}
+# ratio-major, then test-major, as isph.convergence.gather_runup_convergence_series expects
+RC_CT_RUNS = [rc_series_run(t, dr, q) for q in RC_RATIOS for t in RC_CASES for dr in RC_SPACINGS]
 
 
 def rc_courant_scene(w):

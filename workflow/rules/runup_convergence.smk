@@ -85,7 +85,7 @@ rule gather_runup_convergence:
 # every ratio's series in one file, along a series dimension
 rule gather_runup_convergence_courant:
     input:
-        runs=[path for ratio in RC_RATIOS for path in RC_CT_RUNS[ratio]],
+        runs=RC_CT_RUNS,
     output:
         "results/runup_convergence_courant.nc",
     params:
