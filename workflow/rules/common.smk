@@ -59,6 +59,27 @@ def runtime_min(raw_scene):
     return int(10 + 20e-6 * particles(raw_scene) * steps / 60)
 
 
+def work_priority(raw_scene, steps=None):
+    """A simulation job's priority: its estimated seconds on one thread (2 us per particle and
+    step at dr = 0.02 m, growing as dr^-1/2 as measured down to 0.005 m). Snakemake starts the
+    highest first, so that the longest runs do not end a study with one core left idle (with
+    -j2 the dr = 0.005 m convergence run started last and ran alone for its last 2 min)."""
+    if steps is None:
+        dt = raw_scene["dt"]
+        if dt == "cfl":
+            dt = 0.5 * float(raw_scene.get("dt_max", 0.001))
+        steps = float(raw_scene["t_end"]) / float(dt)
+    us = 2.0 * (0.02 / float(raw_scene["dr"])) ** 0.5
+    return max(1, int(us * 1e-6 * particles(raw_scene) * steps))
+
+
+def tradeoff_priority(raw_scene):
+    """work_priority of a trade-off run, whose step count depends on its setting."""
+    from isph import tradeoff
+
+    return work_priority(tradeoff.counted_scene(raw_scene), tradeoff.estimated_steps(raw_scene))
+
+
 def run_code_hash(script):
     """The solver's hash and a simulation rule's script: a run goes stale when either changes,
     not when gathering or drawing code does."""
@@ -113,6 +134,12 @@ def _bisect_runtime(entry):
     max_trials + len(past)."""
     scene = dict(_stab_scene(entry), dt=float(entry["lo"]))
     return (int(entry.get("max_trials", 12)) + len(entry.get("past", [2, 5]))) * runtime_min(scene)
+
+
+def _bisect_priority(entry):
+    """A bisection's trials, each at most a run at lo, as one job's priority."""
+    scene = dict(_stab_scene(entry), dt=float(entry["lo"]))
+    return (int(entry.get("max_trials", 12)) + len(entry.get("past", [2, 5]))) * work_priority(scene)
 
 
 # The run-up convergence study (workflow/rules/runup_convergence.smk): cases, spacings, the

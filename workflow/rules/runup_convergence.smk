@@ -23,6 +23,7 @@ rule runup_convergence_run:
         ),
         solver=SOLVER,
     threads: 1
+    priority: lambda w: work_priority(runup_convergence_scene(RC_CASES[w.test], RC_SPACINGS[w.dr], RC, DEFAULTS))
     resources:
         mem_mb=lambda w: mem_mb(
             runup_convergence_scene(RC_CASES[w.test], RC_SPACINGS[w.dr], RC, DEFAULTS)
@@ -47,6 +48,7 @@ rule runup_convergence_courant_run:
         scene=rc_courant_scene,
         solver=SOLVER,
     threads: 1
+    priority: lambda w: work_priority(rc_courant_scene(w))
     resources:
         mem_mb=lambda w: mem_mb(rc_courant_scene(w)),
         runtime=lambda w: runtime_min(rc_courant_scene(w)),

@@ -14,6 +14,7 @@ rule runup_case:
         scene=lambda w: runup_scene(CASES[w.test], config["runup"], DEFAULTS),
         solver=SOLVER,
     threads: 1
+    priority: lambda w: work_priority(runup_scene(CASES[w.test], config["runup"], DEFAULTS))
     resources:
         mem_mb=lambda w: mem_mb(runup_scene(CASES[w.test], config["runup"], DEFAULTS)),
         runtime=lambda w: runtime_min(runup_scene(CASES[w.test], config["runup"], DEFAULTS)),
@@ -34,6 +35,7 @@ rule convergence_run:
         scene=lambda w: convergence_scene(SPACINGS[w.dr], config["convergence"], DEFAULTS),
         solver=SOLVER,
     threads: 1
+    priority: lambda w: work_priority(convergence_scene(SPACINGS[w.dr], config["convergence"], DEFAULTS))
     resources:
         mem_mb=lambda w: mem_mb(convergence_scene(SPACINGS[w.dr], config["convergence"], DEFAULTS)),
         runtime=lambda w: runtime_min(
@@ -56,6 +58,7 @@ rule timestep_run:
         scene=lambda w: timestep_scene(STEPS[w.dt], config["timestep"], DEFAULTS),
         solver=SOLVER,
     threads: 1
+    priority: lambda w: work_priority(timestep_scene(STEPS[w.dt], config["timestep"], DEFAULTS))
     resources:
         mem_mb=lambda w: mem_mb(timestep_scene(STEPS[w.dt], config["timestep"], DEFAULTS)),
         runtime=lambda w: runtime_min(timestep_scene(STEPS[w.dt], config["timestep"], DEFAULTS)),

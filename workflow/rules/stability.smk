@@ -20,6 +20,7 @@ rule stability_run:
         solver=SOLVER,
         code=run_code_hash("stability_run.py"),
     threads: 1
+    priority: lambda w: _stab_resources(STAB_RUNS[w.name], work_priority, 1)
     resources:
         mem_mb=lambda w: _stab_resources(STAB_RUNS[w.name], mem_mb, 1000),
         runtime=lambda w: _stab_resources(STAB_RUNS[w.name], runtime_min, 10),
@@ -43,6 +44,7 @@ rule stability_bisect:
         solver=SOLVER,
         code=run_code_hash("stability_bisect.py"),
     threads: 1
+    priority: lambda w: _bisect_priority(STAB_BISECT[w.name])
     resources:
         mem_mb=lambda w: mem_mb(_stab_scene(STAB_BISECT[w.name])),
         runtime=lambda w: _bisect_runtime(STAB_BISECT[w.name]),

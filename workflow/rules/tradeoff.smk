@@ -42,6 +42,7 @@ rule tradeoff_run:
         scene=lambda w: TRADEOFF_RUNS()[w.name],
         solver=SOLVER,
     threads: 1
+    priority: lambda w: tradeoff_priority(TRADEOFF_RUNS()[w.name])
     resources:
         mem_mb=lambda w: mem_mb(_tradeoff.counted_scene(TRADEOFF_RUNS()[w.name])),
         runtime=lambda w: int(
