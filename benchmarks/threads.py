@@ -9,12 +9,18 @@
 Each figure is the wall time of a whole `python -m isph run` process (compile or cache load
 included, as a user sees it), the median of ``--repeats`` rounds, in one sitting.
 
+``--latency`` prints instead what one parallel region costs (a launch of the package's block
+dot product, each thread count and waiting policy in a process of its own) and how many
+regions a step of the big run enters (counted from its AMG hierarchy's level sizes and its PPE
+iterations), which together bound what a second thread can give.
+
 ``--spin N ...`` repeats the table with libgomp's ``GOMP_SPINCOUNT=N`` in the runs'
 environment (0 is the package's default, passive waiting: a thread that finds no work sleeps
 at once; N > 0 spins about N / 100 microseconds first, then sleeps), so that the thread
 settings are compared in one sitting, variant by variant within each round.
 
     python benchmarks/threads.py [--repeats 3] [--spin 0 ...] [--out benchmarks/threads.txt]
+    python benchmarks/threads.py --latency [--spin 0 10000] [--out benchmarks/threads_latency.txt]
 """
 from __future__ import annotations
 
@@ -76,6 +82,99 @@ RUNS = [("big, 1 thread", "big", {"threads": 1}),
         ("big, default, two side by side", "big", {"pair": True})]
 
 
+LAUNCH_ROWS = (4096, 12000, 38000)
+
+
+def launch_cost():
+    """(rows, threads, microseconds per launch) of ``isph.ppe._block_sums_p``, the smallest
+    parallel region of the PPE solve (one multiply-add a row), on 1 and 2 threads; run in a
+    child process whose environment sets the waiting policy."""
+    import numpy as np
+
+    from isph import ppe
+    from isph._jit import set_threads
+
+    out = []
+    for n in LAUNCH_ROWS:
+        a = np.ones(n)
+        part = np.empty((n + ppe._BLOCK - 1) // ppe._BLOCK)
+        for threads in (1, 2):
+            set_threads(threads)
+            ppe._block_sums_p(a, a, part)
+            reps = 2000
+            t0 = time.perf_counter()
+            for _ in range(reps):
+                ppe._block_sums_p(a, a, part)
+            out.append((n, threads, (time.perf_counter() - t0) / reps * 1e6))
+    return out
+
+
+def regions_per_step(steps=20):
+    """Parallel regions one step of the big run enters on two threads: the PPE solve's (from
+    the level sizes of the run's AMG hierarchy and its mean iterations over ``steps`` steps)
+    and the other stages' (one each: neighbours 2, densities 3, wet walls, coefficients,
+    assembly 2, viscosity, gradient, gauges about 4). Returns (solve, other, iterations,
+    level sizes)."""
+    import numpy as np
+
+    from isph import scene_from_dict
+    from isph._jit import set_threads
+    from isph.ppe import PARALLEL_ROWS
+    from isph.simulation import Simulation
+    from isph.step import advance
+    from isph.study import convergence_scene
+
+    set_threads(1)
+    cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
+    sim = Simulation.start(scene_from_dict(convergence_scene(0.005, cfg["convergence"],
+                                                             cfg.get("scene_defaults"))))
+    its = [advance(sim.state, sim.c, 0.001, sim.flume, sim.work).ppe_iterations
+           for _ in range(steps)]
+    h = sim.work.ppe.hierarchy
+    sizes = np.diff(h.v_off).tolist()
+    par = [n > PARALLEL_ROWS for n in sizes]
+    vcycle = 0
+    for lev in range(h.n_levels - 1):
+        vcycle += par[lev] + par[lev + 1]   # residual, restriction
+        vcycle += par[lev] + par[lev]       # prolongation, the sweep after it
+    per_iteration = 2 * vcycle + 2 * par[0] + 6 * par[0]  # two cycles, two products, six dots
+    solve = float(np.mean(its)) * per_iteration + 4 * par[0]
+    return solve, 14, float(np.mean(its)), sizes
+
+
+def latency(args):
+    import json
+
+    rows = {}
+    for spin in args.spin:
+        env = dict(os.environ)
+        env.pop("GOMP_SPINCOUNT", None)
+        if spin:
+            env["GOMP_SPINCOUNT"] = str(spin)
+        code = ("import json, sys; sys.path.insert(0, %r); import threads; "
+                "print(json.dumps(threads.launch_cost()))" % str(ROOT / "benchmarks"))
+        res = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                             text=True, check=True)
+        rows[spin] = json.loads(res.stdout.strip().splitlines()[-1])
+    solve, other, its, sizes = regions_per_step()
+    lines = ["| waiting | rows | 1 thread [us] | 2 threads [us] |", "| --- | ---: | ---: | ---: |"]
+    for spin, res in rows.items():
+        wait = "passive (default)" if spin == 0 else f"GOMP_SPINCOUNT={spin}"
+        cost = {(n, t): us for n, t, us in res}
+        lines += [f"| {wait} | {n} | {cost[n, 1]:.1f} | {cost[n, 2]:.1f} |" for n in LAUNCH_ROWS]
+    lines += ["", f"big run (dr = 0.005 m): AMG levels {sizes}, {its:.1f} PPE iterations a step "
+              f"(mean of its first 20 steps): about {solve:.0f} parallel regions a step in the "
+              f"PPE solve and {other} in the other stages"]
+    if 0 in rows:
+        wake = statistics.median(us2 - us1 for (n, t, us1), (_, _, us2)
+                                 in zip(rows[0][::2], rows[0][1::2]))
+        lines += [f"passive waiting: a region on two threads costs {wake:.0f} us more than on "
+                  f"one (median over the sizes), so about {(solve + other) * wake / 1e3:.0f} ms "
+                  "a step go to waking the second thread"]
+    print("\n".join(lines))
+    Path(args.out).write_text("\n".join(lines) + "\n")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=3)
@@ -83,8 +182,14 @@ def main():
                     help="GOMP_SPINCOUNT values to compare (0: passive waiting, the default)")
     ap.add_argument("--big-only", action="store_true",
                     help="only the big run's rows (and no summary of the small runs)")
-    ap.add_argument("--out", default=str(ROOT / "benchmarks" / "threads.txt"))
+    ap.add_argument("--latency", action="store_true",
+                    help="the cost of one parallel region and the regions a step enters")
+    ap.add_argument("--out", default=None)
     args = ap.parse_args()
+    if args.latency:
+        args.out = args.out or str(ROOT / "benchmarks" / "threads_latency.txt")
+        return latency(args)
+    args.out = args.out or str(ROOT / "benchmarks" / "threads.txt")
     runs = [r for r in RUNS if not (args.big_only and r[1] == "small")]
     times = {(spin, label): [] for spin in args.spin for label, _, _ in runs}
     with tempfile.TemporaryDirectory() as folder:
