@@ -126,8 +126,11 @@ tradeoff:
     - {dr: 0.005, cases: [test5, test21], scheme: [paper]}
   # Reference run-up per test: the run-up convergence study's Richardson-extrapolated R/d
   # (times d) from `file`; with file: null (or a NaN there) the finest base run of the test.
+  # The series that refines dt with dr (dt/dr = 0.05 s/m) is the one that converges (README,
+  # "The time step's share"); results/runup_convergence.nc (fixed dt) is the other choice.
   runup_reference:
-    file: results/runup_convergence.nc
+    file: results/runup_convergence_courant.nc
+    select: {dt_over_dr: 0.05}
     variable: runup_over_d_extrapolated
     particle_variable: runup_over_d_extrapolated_particle
     relative_to_depth: true

@@ -255,7 +255,7 @@ def reference_settings(config: dict) -> tuple[list, dict]:
     ref = config["tradeoff"].get("runup_reference") or {}
     if not ref.get("file"):
         return [], {}
-    keys = ("variable", "particle_variable", "test_dim", "relative_to_depth")
+    keys = ("variable", "particle_variable", "test_dim", "relative_to_depth", "select")
     return [ref["file"]], {k: ref[k] for k in keys if ref.get(k)}
 
 
@@ -438,22 +438,36 @@ def runup_reference(entries, runs, reference=None) -> dict:
 
 
 def reference_from_file(path, variable, particle_variable=None, test_dim="test",
-                        relative_to_depth=False) -> dict:
+                        relative_to_depth=False, select=None) -> dict:
     """test -> (R, R_particle, source) [m] from a gathered file (e.g. results/runup_convergence.nc)
     with ``variable`` (and optionally ``particle_variable``) along ``test_dim``, a coordinate
     of test numbers; with ``relative_to_depth`` the variables are R/d and are multiplied by the
-    file's ``d`` of each test."""
+    file's ``d`` of each test. ``select`` (dimension -> coordinate value) picks one value of
+    each other dimension, e.g. {"dt_over_dr": 0.05} of results/runup_convergence_courant.nc."""
     ds = read_netcdf(path)
-    for name in (variable, particle_variable, test_dim):
+    for name in (variable, particle_variable, test_dim, *(select or {})):
         if name and name not in ds.variables:
             raise ValueError(f"tradeoff.runup_reference: {path} has no variable {name!r} "
                              f"(it has: {', '.join(sorted(map(str, ds.variables)))})")
+    picked = ""
+    for dim, value in (select or {}).items():
+        coords = np.asarray(ds[dim].values, float)
+        hit = np.flatnonzero(np.isclose(coords, float(value), rtol=1e-9, atol=0.0))
+        if hit.size != 1:
+            raise ValueError(f"tradeoff.runup_reference.select: {path} has no {dim} = {value!r} "
+                             f"(it has: {', '.join(f'{c:g}' for c in coords)})")
+        ds = ds.isel({dim: int(hit[0])})
+        picked += f" at {dim} = {float(value):g}"
+    for name in (variable, particle_variable):
+        if name and ds[name].dims != (test_dim,):
+            raise ValueError(f"tradeoff.runup_reference: {variable!r} of {path} runs along "
+                             f"{', '.join(ds[name].dims)}; give `select` for all but {test_dim!r}")
     tests = np.asarray(ds[test_dim].values).astype(int)
     scale = np.asarray(ds["d"].values, float) if relative_to_depth else np.ones(tests.size)
     r = np.asarray(ds[variable].values, float).reshape(-1) * scale
     rp = (np.asarray(ds[particle_variable].values, float).reshape(-1) * scale if particle_variable
           else np.full(tests.size, np.nan))
-    return {int(t): (float(r[k]), float(rp[k]), f"{Path(path).name}: {variable}")
+    return {int(t): (float(r[k]), float(rp[k]), f"{Path(path).name}: {variable}{picked}")
             for k, t in enumerate(tests)}
 
 

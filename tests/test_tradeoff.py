@@ -308,3 +308,35 @@ def test_the_three_budget_overlays_validate():
               and e.scene["dt"] == setting["dt"] and "scheme" not in e.setting
               and (e.scene.get("ppe") or {}).get("rtol", 1e-10) == setting["ppe_rtol"]]
         assert ok, f"{path.name}: no trade-off run at its setting"
+
+
+def test_reference_from_file_selects_one_series(tmp_path):
+    """The reference read from a file with a series dimension (the run-up convergence study's
+    dt/dr series): `select` picks the series, R/d is scaled by each test's d, an unknown value
+    or a dimension left unselected is refused with the dimension named."""
+    ds = xr.Dataset(
+        {"runup_over_d_extrapolated": (("dt_over_dr", "test"), [[0.70, 1.00], [0.74, 1.04]]),
+         "runup_over_d_extrapolated_particle": (("dt_over_dr", "test"), [[0.8, 1.1], [0.9, 1.2]]),
+         "d": ("test", [0.2, 0.4])},
+        coords={"test": [5, 21], "dt_over_dr": [0.1, 0.05]})
+    path = tmp_path / "series.nc"
+    ds.to_netcdf(path)
+    ref = T.reference_from_file(path, "runup_over_d_extrapolated",
+                                "runup_over_d_extrapolated_particle", relative_to_depth=True,
+                                select={"dt_over_dr": 0.05})
+    assert ref[5][:2] == pytest.approx((0.74 * 0.2, 0.9 * 0.2))
+    assert ref[21][:2] == pytest.approx((1.04 * 0.4, 1.2 * 0.4))
+    assert ref[21][2].endswith("at dt_over_dr = 0.05")
+    with pytest.raises(ValueError, match="no dt_over_dr = 0.2"):
+        T.reference_from_file(path, "runup_over_d_extrapolated", select={"dt_over_dr": 0.2})
+    with pytest.raises(ValueError, match="give `select`"):
+        T.reference_from_file(path, "runup_over_d_extrapolated")
+
+
+def test_config_reference_is_the_converging_series():
+    """config `tradeoff.runup_reference` reads the dt/dr = 0.05 s/m series, the one whose
+    run-ups converge, and the workflow passes its selection on."""
+    files, kwargs = T.reference_settings(CONFIG)
+    assert files == ["results/runup_convergence_courant.nc"]
+    assert kwargs["select"] == {"dt_over_dr": 0.05}
+    assert 0.05 in CONFIG["runup_convergence"]["dt_over_dr"]

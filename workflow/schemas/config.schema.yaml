@@ -179,6 +179,12 @@ properties:
           relative_to_depth:
             type: boolean
             description: the variables are R/d (multiplied by the file's d per test)
+          select:
+            type: object
+            description: >-
+              one coordinate value of each other dimension of the variables, e.g.
+              {dt_over_dr: 0.05} of results/runup_convergence_courant.nc
+            additionalProperties: {type: number}
   stability:
     type: object
     additionalProperties: false
