@@ -1,17 +1,22 @@
-"""Driver of a still-water experiment that was tried and not adopted (README, "Still water over
-10 s"): the scheme with a hydrostatic reference split out of the pressure (modes 1, 2) or with
-the last pressure in the prediction (mode 3, incremental projection). The modes live in a patch
-to isph/, not in the package:
+"""Driver of the still-water experiments that were tried and not adopted (README, "Still water
+over 10 s"). They live in patches to isph/ at 39849d0, not in the package:
 
-    git worktree add /tmp/split 39849d0 && cd /tmp/split
-    git apply benchmarks/experiments/still_water_split.patch
-    PYTHONPATH=. python benchmarks/experiments/still_water_split.py PHASE MODE [key=value ...]
+    git worktree add /tmp/sw 39849d0 && cd /tmp/sw
+    git apply /path/to/benchmarks/experiments/PATCH
+    PYTHONPATH=. python /path/to/benchmarks/experiments/still_water.py PHASE [key=value ...]
 
 PHASE: still2 | still10 (flat flume, d = 0.2 m, dr = 0.02 m, 2 or 10 s) | wave (a/d = 0.3,
-1 s). MODE: 0 the paper's scheme; 1 P = P_h + p' with P_h = rho g (z_top - z), gravity out of
-the prediction, L P_h into the PPE source and G(P_h) out of the correction (Eq. 16 inside,
-difference form on the surface); 2 the same with the difference form inside; 3 incremental
-(G(P^n) in the prediction, the PPE for P^(n+1) - P^n). key=value pairs are scene keys.
+1 s). key=value pairs are scene keys, or ``step.NAME=value`` for a switch of the patch:
+
+- still_water_split.patch, ``step.HYDRO``: 0 the paper's scheme; 1 P = P_h + p' with
+  P_h = rho g (z_top - z), gravity out of the prediction, L P_h into the PPE source and G(P_h)
+  out of the correction (Eq. 16 inside, difference form on the surface); 2 the same with the
+  difference form inside; 3 incremental projection (G(P^n) in the prediction, the PPE for
+  P^(n+1) - P^n).
+- still_water_walls.patch, ``step.DUMMY_HYDRO=1``: dummies carry their wall's pressure plus
+  rho g (z_wall - z_dummy) (hydrostatic, after Adami, Hu & Adams 2012) in the PPE and in
+  Eq. 16; ``step.HYST=0.02``: a free-surface particle stays one until its kernel sum exceeds
+  (beta + 0.02) rho_ref (a flag with hysteresis).
 """
 import sys
 
@@ -29,6 +34,9 @@ def scene_keys(pairs):
     out = {}
     for pair in pairs:
         key, value = pair.split("=", 1)
+        if key.startswith("step."):
+            setattr(step, key[len("step."):], float(value))
+            continue
         try:
             out[key] = float(value)
         except ValueError:
@@ -60,11 +68,12 @@ def wave(options):
 
 def main():
     set_threads(1)
-    phase, mode, options = sys.argv[1], int(sys.argv[2]), scene_keys(sys.argv[3:])
-    step.HYDRO = mode
-    step.HYDRO_LEVEL = BASE["depth"] - 0.5 * BASE["dr"]
+    step.HYDRO_LEVEL = BASE["depth"] - 0.5 * BASE["dr"]  # the split's z_top
+    phase, options = sys.argv[1], scene_keys(sys.argv[2:])
+    if hasattr(step, "HYDRO"):
+        step.HYDRO = int(step.HYDRO)
     result = wave(options) if phase == "wave" else still_water(options, float(phase[5:]))
-    print(phase, "mode", mode, options, result)
+    print(phase, " ".join(sys.argv[2:]), result)
 
 
 if __name__ == "__main__":
