@@ -7,7 +7,11 @@ displacement over each interval between snapshots (a drift that grows from one i
 the next is an instability, not a start-up transient); and the kernel-sum density, row band
 by row band, at each snapshot (away from the end walls).
 
-    python benchmarks/still_water_drift.py [--t-end 10] [--out benchmarks/still_water_drift.png]
+    python benchmarks/still_water_drift.py [--t-end 10] [--flume-length 2]
+                                           [--out benchmarks/still_water_drift.png]
+
+With --flume-length (default 10 d = 2 m) the cells' size can be told from the flume's: the
+tables end with where the bed row's horizontal displacement changes sign.
 """
 from __future__ import annotations
 
@@ -62,12 +66,20 @@ def drift_tables(label, rec, st, rho_ref, times):
             m = inner & (zs[k] >= lo) & (zs[k] < lo + width)
             cells.append(f"{100 * (rhos[k][m].mean() / rho_ref - 1):+.2f}" if m.any() else "")
         lines.append(f"| {t:g} | " + " | ".join(cells) + " |")
+    bed = zs[0][f] < BASE["dr"]
+    order = np.argsort(xs[0][f][bed])
+    x_bed = xs[0][f][bed][order]
+    sign = np.sign(np.round((st.x[f][bed][order] - x_bed) / BASE["dr"], 1))
+    flips = x_bed[1:][np.diff(sign) != 0]
+    lines += ["", "bed row: its horizontal displacement changes sign at x [m] = "
+              + ", ".join(f"{v:.2f}" for v in flips)]
     return lines, disp
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--t-end", type=float, default=10.0)
+    ap.add_argument("--flume-length", type=float, default=None)
     ap.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "still_water_drift.png")
     args = ap.parse_args()
     set_threads(1)
@@ -75,7 +87,9 @@ def main():
     lines = []
     times = [t for t in (0.0, 1.0, 2.0, 5.0) if t < args.t_end] + [args.t_end]
     for ax, (label, options) in zip(axes, SCHEMES):
-        scene = scene_from_dict({**BASE, **options, "t_end": args.t_end, "snapshots": times[:-1]})
+        length = {"flume_length": args.flume_length} if args.flume_length else {}
+        scene = scene_from_dict({**BASE, **options, **length, "t_end": args.t_end,
+                                 "snapshots": times[:-1]})
         rec, st, _ = simulate(scene)
         block, disp = drift_tables(label, rec, st, constants_for(scene, st.mass).rho_ref, times)
         lines += block
@@ -84,7 +98,7 @@ def main():
         ax.quiver(x0, z0, st.x[f] - x0, st.z[f] - z0, angles="xy", scale_units="xy", scale=1,
                   width=0.0012)
         ax.set_aspect("equal")
-        ax.set_xlim(-0.02, 2.02)
+        ax.set_xlim(-0.02, float(st.x[f].max()) + 0.02)
         ax.set_ylim(-0.01, 0.23)
         ax.set_ylabel("z [m]")
         ax.set_title(f"{label}: largest {disp.max():.1f} dr, mean {disp.mean():.2f} dr",
