@@ -16,7 +16,8 @@ PHASE: still2 | still10 (flat flume, d = 0.2 m, dr = 0.02 m, 2 or 10 s) | wave (
 - still_water_walls.patch, ``step.DUMMY_HYDRO=1``: dummies carry their wall's pressure plus
   rho g (z_wall - z_dummy) (hydrostatic, after Adami, Hu & Adams 2012) in the PPE and in
   Eq. 16; ``step.HYST=0.02``: a free-surface particle stays one until its kernel sum exceeds
-  (beta + 0.02) rho_ref (a flag with hysteresis).
+  (beta + 0.02) rho_ref (a flag with hysteresis); ``step.FREEZE=1``: the fluid's free-surface
+  flags are those of the first step, for good (a diagnostic, not a scheme).
 """
 import sys
 
