@@ -13,7 +13,9 @@ it is largest. The figure draws the displacement part of the leading modes.
                                            [--out benchmarks/still_water_modes_stabilised.txt]
 
 ``--eps`` scales both differences (a check that the leading eigenvalues do not depend on
-them). About a minute on two cores for 1,000 fluid particles.
+them); ``--set KEY=VALUE`` adds scene keys to the scheme's, and ``--set step.NAME=VALUE`` sets
+a switch of a patch of benchmarks/experiments/ applied to isph/ (to screen a candidate in a
+minute). About a minute on two cores for 1,000 fluid particles.
 """
 from __future__ import annotations
 
@@ -41,6 +43,30 @@ def _load(path):
 
     set_threads(1)
     _STATE.update(pickle.loads(Path(path).read_bytes()))
+    _set_switches(_STATE["switches"])
+
+
+def _set_switches(switches):
+    from isph import step
+
+    for name, value in switches.items():
+        setattr(step, name, value)
+
+
+def _settings(pairs):
+    """(scene keys, step switches) of --set KEY=VALUE pairs."""
+    keys, switches = {}, {}
+    for pair in pairs:
+        key, value = pair.split("=", 1)
+        try:
+            value = float(value)
+        except ValueError:
+            pass
+        if key.startswith("step."):
+            switches[key[len("step."):]] = value
+        else:
+            keys[key] = value
+    return keys, switches
 
 
 def _step(pert):
@@ -75,12 +101,16 @@ def main():
     ap.add_argument("--t0", type=float, default=1.0, help="the state linearised about [s]")
     ap.add_argument("--eps", type=float, default=1.0, help="scale of both differences")
     ap.add_argument("--modes", type=int, default=12, help="leading eigenvalues listed")
+    ap.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE",
+                    help="scene keys, or step.NAME switches of an experiment patch")
     ap.add_argument("--out", type=Path, default=None)
     args = ap.parse_args()
     out = args.out or ROOT / "benchmarks" / f"still_water_modes_{args.scheme}.txt"
     set_threads(1)
     t0 = time.perf_counter()
-    sim = Simulation.start(scene_from_dict({**BASE, **SCHEMES[args.scheme]}))
+    keys, switches = _settings(args.set)
+    _set_switches(switches)
+    sim = Simulation.start(scene_from_dict({**BASE, **SCHEMES[args.scheme], **keys}))
     for _ in range(int(round(args.t0 / BASE["dt"]))):
         advance(sim.state, sim.c, BASE["dt"], sim.flume, sim.work)
     f = np.flatnonzero(sim.state.kind == FLUID)
@@ -90,7 +120,8 @@ def main():
     jobs = [(k, args.eps * (EPS_X if k < 2 * nf else EPS_U)) for k in range(n)]
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "state.pkl"
-        path.write_bytes(pickle.dumps({"state": sim.state, "c": sim.c, "flume": sim.flume}))
+        path.write_bytes(pickle.dumps({"state": sim.state, "c": sim.c, "flume": sim.flume,
+                                       "switches": switches}))
         # spawn, not fork: a forked child of a process with a running OpenMP pool aborts
         with mp.get_context("spawn").Pool(2, initializer=_load, initargs=(str(path),)) as pool:
             for k, col in pool.imap_unordered(_column, jobs, chunksize=50):
@@ -100,7 +131,8 @@ def main():
     x, z = sim.state.x[f], sim.state.z[f]
     top = z > BASE["depth"] - BASE["dr"]
     walls = (x < 0.1) | (x > sim.flume.x_toe - 0.1)
-    lines = [f"scheme: {args.scheme}, linearised about t = {args.t0:g} s, differences x "
+    extra = f" with {' '.join(args.set)}" if args.set else ""
+    lines = [f"scheme: {args.scheme}{extra}, linearised about t = {args.t0:g} s, differences x "
              f"{args.eps:g} ({nf} fluid particles, {time.perf_counter() - t0:.0f} s)", "",
              "| mode | abs(lambda) | growth [1/s] | frequency [Hz] | energy in the top row | "
              "within 0.1 m of a wall | largest at x, z [m] |",
