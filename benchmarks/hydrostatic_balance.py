@@ -38,21 +38,35 @@ RHO = 1000.0
 BASE = {"dr": 0.02, "depth": 0.2, "structure": "none", "dt": 0.001}
 
 
-def residual(sim, top):
-    """Vertical and horizontal acceleration [m/s^2] left by Eq. 16 on P = rho g (top - z)
-    (dummies mirror their wall particle), and the free-surface flags and densities used."""
+def lattice(sim):
+    """What Eq. 16 needs at the state of ``sim``: the trailing arguments of
+    :func:`isph.operators.pressure_gradient` (kinds, parents, free-surface flags by Eq. 19,
+    neighbour list, mass, h), the pair densities, and the kernel sums over rho_ref."""
     st, c = sim.state, sim.c
     fluid = st.kind == FLUID
     start, index = neighbour_list(st.x, st.z, SUPPORT * c.h, c.dr)
     rho = density_summation(st.x, st.z, start, index, c.mass, c.h)
-    rho_pair = np.where(fluid, rho, c.rho_ref)
     surface = fluid & (rho < c.beta * c.rho_ref)
+    args = (st.kind, st.parent, surface, start, index, c.mass, c.h)
+    return args, np.where(fluid, rho, c.rho_ref), rho / c.rho_ref
+
+
+def hydrostatic(sim, top):
+    """P = rho g (top - z) [Pa] on every particle, dummies mirroring their wall particle."""
+    st = sim.state
     p = RHO * G * (top - st.z)
-    p = np.where(surface, 0.0, p)
-    p = np.where(st.kind == DUMMY, p[st.parent], p)
-    gx, gz = pressure_gradient(st.x, st.z, p, rho_pair, st.kind, st.parent, surface, start,
-                               index, c.mass, c.h)
-    return -gx, -gz - G, surface, rho / c.rho_ref
+    return np.where(st.kind == DUMMY, p[st.parent], p)
+
+
+def residual(sim, top):
+    """Vertical and horizontal acceleration [m/s^2] left by Eq. 16 on P = rho g (top - z)
+    (P = 0 on the free surface), and the free-surface flags and densities used."""
+    st = sim.state
+    args, rho_pair, rho_rel = lattice(sim)
+    surface = args[2]
+    p = np.where(surface, 0.0, hydrostatic(sim, top))
+    gx, gz = pressure_gradient(st.x, st.z, p, rho_pair, *args)
+    return -gx, -gz - G, surface, rho_rel
 
 
 def still_water_tables():
@@ -93,15 +107,11 @@ def wave_table():
     set_threads(1)
     sim = Simulation.start(scene_from_dict({**BASE, "t_end": 1.0,
                                             "wave": {"amplitude": 0.06}}))
-    st, c = sim.state, sim.c
+    st = sim.state
     fluid = st.kind == FLUID
-    start, index = neighbour_list(st.x, st.z, SUPPORT * c.h, c.dr)
-    rho = density_summation(st.x, st.z, start, index, c.mass, c.h)
-    rho_pair = np.where(fluid, rho, c.rho_ref)
-    surface = fluid & (rho < c.beta * c.rho_ref)
-    f = RHO * G * (BASE["depth"] - 0.5 * BASE["dr"] - st.z)
-    f = np.where(st.kind == DUMMY, f[st.parent], f)
-    args = (st.kind, st.parent, surface, start, index, c.mass, c.h)
+    args, rho_pair, rho_rel = lattice(sim)
+    surface = args[2]
+    f = hydrostatic(sim, BASE["depth"] - 0.5 * BASE["dr"])
     fx, fz = pressure_gradient(st.x, st.z, f, rho_pair, *args)
     ox, oz = pressure_gradient(st.x, st.z, np.ones_like(f), rho_pair, *args)
     ax, az = -(fx - f * ox), -(fz - f * oz) - G
@@ -115,7 +125,7 @@ def wave_table():
     for label, m in (("free surface", fluid & surface), ("others", fluid & ~surface)):
         i = np.flatnonzero(m)[np.argmax(size[m])]
         print(f"| {label} | {size[m].mean():.3f} | {size[i]:.3f} | {st.x[i]:.2f}, {st.z[i]:.2f} "
-              f"| {rho[i] / c.rho_ref:.3f} |")
+              f"| {rho_rel[i]:.3f} |")
 
 
 def main():
