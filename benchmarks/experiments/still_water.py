@@ -17,7 +17,11 @@ PHASE: still2 | still10 (flat flume, d = 0.2 m, dr = 0.02 m, 2 or 10 s) | wave (
   rho g (z_wall - z_dummy) (hydrostatic, after Adami, Hu & Adams 2012) in the PPE and in
   Eq. 16; ``step.HYST=0.02``: a free-surface particle stays one until its kernel sum exceeds
   (beta + 0.02) rho_ref (a flag with hysteresis); ``step.FREEZE=1``: the fluid's free-surface
-  flags are those of the first step, for good (a diagnostic, not a scheme).
+  flags are those of the first step, for good (a diagnostic, not a scheme);
+  ``step.WALL_EXTRAP=1``: wet wall particles with a kernel sum below beta rho_ref take
+  Adami's extrapolation of their fluid neighbours as an implicit PPE row instead of Eq. 17;
+  ``step.RELAX_MASK=1``: ``density_relaxation`` only on fluid rows with no free-surface fluid
+  particle within 2h.
 """
 import sys
 
