@@ -12,6 +12,9 @@ it is largest. The figure draws the displacement part of the leading modes.
     python benchmarks/still_water_modes.py [--scheme stabilised|paper] [--t0 1] [--eps 1]
                                            [--out benchmarks/still_water_modes_stabilised.txt]
 
+The step is only piecewise smooth (Eq. 19's flags, the wet/dry wall switch and the
+no-penetration guard are thresholds): a growing mode is a lead to a run, not a proof.
+
 ``--eps`` scales both differences (a check that the leading eigenvalues do not depend on
 them); ``--set KEY=VALUE`` adds scene keys to the scheme's, and ``--set step.NAME=VALUE`` sets
 a switch of a patch of benchmarks/experiments/ applied to isph/ (to screen a candidate in a
