@@ -19,7 +19,9 @@ PHASE: still2 | still10 (flat flume, d = 0.2 m, dr = 0.02 m, 2 or 10 s) | wave (
   (beta + 0.02) rho_ref (a flag with hysteresis); ``step.FREEZE=1``: the fluid's free-surface
   flags are those of the first step, for good (a diagnostic, not a scheme);
   ``step.WALL_EXTRAP=1``: wet wall particles with a kernel sum below beta rho_ref take
-  Adami's extrapolation of their fluid neighbours as an implicit PPE row instead of Eq. 17;
+  Adami's extrapolation of their fluid neighbours as an implicit PPE row instead of Eq. 17
+  (``=2``: the wet walls within 2h of a free-surface fluid particle instead, which on an
+  inclined face are the ones near the waterline, not the whole face);
   ``step.RELAX_MASK=1``: ``density_relaxation`` only on fluid rows with no free-surface fluid
   particle within 2h.
 """
