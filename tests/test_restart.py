@@ -175,15 +175,21 @@ def test_sigterm_writes_a_checkpoint_and_stops(tmp_path):
     scene_file = tmp_path / "scene.yaml"
     scene_file.write_text(yaml.safe_dump(scene))
     out = tmp_path / "run.nc"
-    proc = subprocess.Popen(_cli(scene_file, out, "--checkpoint-every", "1000"),
-                            stderr=subprocess.PIPE, text=True)
-    line = proc.stderr.readline()  # the estimate: printed once validated, just before the run
-    assert "estimate:" in line, line
-    time.sleep(0.8)
-    proc.send_signal(signal.SIGTERM)
-    err = proc.communicate(timeout=120)[1]
-    if out.exists():
-        pytest.skip("the run ended before the signal; nothing to check")
+    # the signal must land mid-run: on a fast machine the run can end within the first delay,
+    # so shorter ones are tried before the test gives up
+    for delay in (0.8, 0.4, 0.15, 0.05):
+        proc = subprocess.Popen(_cli(scene_file, out, "--checkpoint-every", "1000"),
+                                stderr=subprocess.PIPE, text=True)
+        line = proc.stderr.readline()  # the estimate: printed once validated, before the run
+        assert "estimate:" in line, line
+        time.sleep(delay)
+        proc.send_signal(signal.SIGTERM)
+        err = proc.communicate(timeout=120)[1]
+        if not out.exists():
+            break
+        out.unlink()
+    else:
+        pytest.skip("every run ended before its signal; nothing to check")
     assert proc.returncode == 143, err
     assert "stopped by SIGTERM" in err and "--resume" in err
     assert restart_path(out).exists() and not out.exists()
