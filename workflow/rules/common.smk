@@ -48,15 +48,19 @@ def mem_mb(raw_scene):
     return int(1000 + 0.05 * particles(raw_scene))
 
 
-def runtime_min(raw_scene):
-    """Wall time to request [min]: 20 us per particle and step, twice the cost measured at
-    dr = 0.005 m (README, "Speed against accuracy"), and 10 min for start and output. With
-    dt: cfl the step count is unknown; it is taken as twice t_end / dt_max."""
+def estimated_steps(raw_scene):
+    """Steps a run takes, t_end / dt; with dt: cfl the step count is unknown, and it is taken as
+    twice t_end / dt_max."""
     dt = raw_scene["dt"]
     if dt == "cfl":
         dt = 0.5 * float(raw_scene.get("dt_max", 0.001))
-    steps = float(raw_scene["t_end"]) / float(dt)
-    return int(10 + 20e-6 * particles(raw_scene) * steps / 60)
+    return float(raw_scene["t_end"]) / float(dt)
+
+
+def runtime_min(raw_scene):
+    """Wall time to request [min]: 20 us per particle and step, twice the cost measured at
+    dr = 0.005 m (README, "Speed against accuracy"), and 10 min for start and output."""
+    return int(10 + 20e-6 * particles(raw_scene) * estimated_steps(raw_scene) / 60)
 
 
 def work_priority(raw_scene, steps=None):
@@ -65,10 +69,7 @@ def work_priority(raw_scene, steps=None):
     highest first, so that the longest runs do not end a study with one core left idle (with
     -j2 the dr = 0.005 m convergence run started last and ran alone for its last 2 min)."""
     if steps is None:
-        dt = raw_scene["dt"]
-        if dt == "cfl":
-            dt = 0.5 * float(raw_scene.get("dt_max", 0.001))
-        steps = float(raw_scene["t_end"]) / float(dt)
+        steps = estimated_steps(raw_scene)
     us = 2.0 * (0.02 / float(raw_scene["dr"])) ** 0.5
     return max(1, int(us * 1e-6 * particles(raw_scene) * steps))
 
@@ -129,17 +130,11 @@ def _stab_resources(entry, fn, fallback):
         return fallback
 
 
-def _bisect_runtime(entry):
-    """Each trial at most as long as a run at lo; the trials and the past runs bounded by
-    max_trials + len(past)."""
+def _bisect_bound(entry, per_run):
+    """``per_run`` (runtime_min or work_priority) of a whole bisection: each trial at most a run
+    at lo, the trials and the past runs bounded by max_trials + len(past)."""
     scene = dict(_stab_scene(entry), dt=float(entry["lo"]))
-    return (int(entry.get("max_trials", 12)) + len(entry.get("past", [2, 5]))) * runtime_min(scene)
-
-
-def _bisect_priority(entry):
-    """A bisection's trials, each at most a run at lo, as one job's priority."""
-    scene = dict(_stab_scene(entry), dt=float(entry["lo"]))
-    return (int(entry.get("max_trials", 12)) + len(entry.get("past", [2, 5]))) * work_priority(scene)
+    return (int(entry.get("max_trials", 12)) + len(entry.get("past", [2, 5]))) * per_run(scene)
 
 
 # The run-up convergence study (workflow/rules/runup_convergence.smk): cases, spacings, the

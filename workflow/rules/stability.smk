@@ -4,7 +4,7 @@
 # results/stability.nc. A setting whose scene isph refuses (beta at its open bounds) gives a
 # file with status = refused and the reason, not a failed job.
 # STABILITY, STAB_RUNS, STAB_BISECT and the helpers _stab_scene, _stab_resources,
-# _bisect_runtime live in common.smk (snakemake --lint: no functions among rules).
+# _bisect_bound live in common.smk (snakemake --lint: no functions among rules).
 
 
 rule stability:
@@ -44,10 +44,10 @@ rule stability_bisect:
         solver=SOLVER,
         code=run_code_hash("stability_bisect.py"),
     threads: 1
-    priority: lambda w: _bisect_priority(STAB_BISECT[w.name])
+    priority: lambda w: _bisect_bound(STAB_BISECT[w.name], work_priority)
     resources:
         mem_mb=lambda w: mem_mb(_stab_scene(STAB_BISECT[w.name])),
-        runtime=lambda w: _bisect_runtime(STAB_BISECT[w.name]),
+        runtime=lambda w: _bisect_bound(STAB_BISECT[w.name], runtime_min),
     conda:
         "../envs/isph.yaml"
     log:
