@@ -109,12 +109,17 @@ def launch_cost():
     return out
 
 
+# Parallel kernels a step calls outside the PPE solve (isph.step.advance, and the gauges of
+# isph.diagnostics.measure at an output every 10 steps of dt = 0.001 s)
+OTHER_REGIONS = {"neighbour list (fill, compact)": 2, "kernel sums at r^n and r*": 2,
+                 "Eq. 17 coefficients": 1, "wet walls": 1, "viscous term": 1,
+                 "assembly (rows, compact)": 2, "pressure gradient": 1, "gauges": 3 / 10}
+
+
 def regions_per_step(steps=20):
     """Parallel regions one step of the big run enters on two threads: the PPE solve's (from
     the level sizes of the run's AMG hierarchy and its mean iterations over ``steps`` steps)
-    and the other stages' (one each: neighbours 2, densities 3, wet walls, coefficients,
-    assembly 2, viscosity, gradient, gauges about 4). Returns (solve, other, iterations,
-    level sizes)."""
+    and the other stages' (OTHER_REGIONS). Returns (solve, other, iterations, level sizes)."""
     import numpy as np
 
     from isph import scene_from_dict
@@ -138,8 +143,9 @@ def regions_per_step(steps=20):
         vcycle += par[lev] + par[lev + 1]   # residual, restriction
         vcycle += par[lev] + par[lev]       # prolongation, the sweep after it
     per_iteration = 2 * vcycle + 2 * par[0] + 6 * par[0]  # two cycles, two products, six dots
-    solve = float(np.mean(its)) * per_iteration + 4 * par[0]
-    return solve, 14, float(np.mean(its)), sizes
+    # and once a solve: ||b||, the first residual and its norm, the true residual and its norm
+    solve = float(np.mean(its)) * per_iteration + 5 * par[0]
+    return solve, sum(OTHER_REGIONS.values()), float(np.mean(its)), sizes
 
 
 def latency(args):
@@ -164,7 +170,7 @@ def latency(args):
         lines += [f"| {wait} | {n} | {cost[n, 1]:.1f} | {cost[n, 2]:.1f} |" for n in LAUNCH_ROWS]
     lines += ["", f"big run (dr = 0.005 m): AMG levels {sizes}, {its:.1f} PPE iterations a step "
               f"(mean of its first 20 steps): about {solve:.0f} parallel regions a step in the "
-              f"PPE solve and {other} in the other stages"]
+              f"PPE solve and {other:.0f} in the other stages"]
     if 0 in rows:
         wake = statistics.median(us2 - us1 for (n, t, us1), (_, _, us2)
                                  in zip(rows[0][::2], rows[0][1::2]))
