@@ -140,21 +140,19 @@ def main():
              "| mode | abs(lambda) | growth [1/s] | frequency [Hz] | energy in the top row | "
              "within 0.1 m of a wall | largest at x, z [m] |",
              "| ---: | ---: | ---: | ---: | ---: | ---: | --- |"]
-    seen = 0
-    shown = []
+    shown = []  # the listed modes, each complex pair once
     for k in order:
         if lam[k].imag < -1e-12:
-            continue  # list each complex pair once
+            continue
         v = vec[:, k]
         e = np.abs(v[:nf]) ** 2 + np.abs(v[nf:2 * nf]) ** 2
         i = int(np.argmax(e))
-        lines.append(f"| {seen} | {abs(lam[k]):.6f} | {np.log(abs(lam[k])) / BASE['dt']:+.3f} | "
+        lines.append(f"| {len(shown)} | {abs(lam[k]):.6f} | {np.log(abs(lam[k])) / BASE['dt']:+.3f} | "
                      f"{abs(np.angle(lam[k])) / (2 * np.pi * BASE['dt']):.3f} | "
                      f"{e[top].sum() / e.sum():.2f} | {e[walls].sum() / e.sum():.2f} | "
                      f"{x[i]:.2f}, {z[i]:.2f} |")
         shown.append(k)
-        seen += 1
-        if seen == args.modes:
+        if len(shown) == args.modes:
             break
     text = "\n".join(lines) + "\n"
     print(text, end="")
