@@ -1,9 +1,13 @@
 """What the scheme options do: still water (2 s) and the solitary wave of Section 5.1 (1 s),
 both at d = 0.2 m, dr = 0.02 m, for the paper's scheme and each option. Prints one table.
 
-    python benchmarks/scheme_options.py
+    python benchmarks/scheme_options.py [--only ROW ...]
+
+``--only`` takes row numbers (0 = the paper's scheme) and runs only those.
 """
 from __future__ import annotations
+
+import argparse
 
 import numpy as np
 
@@ -17,6 +21,9 @@ VARIANTS = [
     ("corrected, alpha = 0", {"free_surface_gradient": "corrected"}),
     ("doubled, alpha = 0.2", {"density_relaxation": 0.2}),
     ("corrected, alpha = 0.2", {"free_surface_gradient": "corrected", "density_relaxation": 0.2}),
+    ("corrected, alpha = 0.05, waterline walls extrapolated",
+     {"free_surface_gradient": "corrected", "density_relaxation": 0.05,
+      "waterline_walls": "extrapolated"}),
 ]
 BASE = {"dr": 0.02, "depth": 0.2, "structure": "none", "dt": 0.001}
 
@@ -41,11 +48,16 @@ def wave(options, velocity):
 
 
 def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--only", nargs="*", type=int, help="row numbers to run (0: the paper's)")
+    rows = ap.parse_args().only
     set_threads(1)
     print("| variant | still water: max / mean displacement [dr] | bed p / rho g d | "
           "wave, Eq. 22 velocity: E mean / max, speed | wave, steady velocity: E mean / max, speed |")
     print("| --- | --- | --- | --- | --- |")
-    for label, options in VARIANTS:
+    for row, (label, options) in enumerate(VARIANTS):
+        if rows and row not in rows:
+            continue
         dmax, dmean, bed, _ = still_water(options)
         cells = []
         for velocity in ("paper", "steady"):

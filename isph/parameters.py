@@ -20,6 +20,7 @@ VELOCITY_PROFILES = ("paper", "steady")
 WAVE_THEORIES = ("first_order", "grimshaw")
 PPE_SOLVERS = ("amg", "jacobi", "direct")
 SURFACE_GRADIENTS = ("doubled", "corrected")
+WATERLINE_WALLS = ("ppe", "extrapolated")
 STOPS = ("t_end", "receded")
 
 
@@ -72,6 +73,10 @@ KEYS = {
                               "kernel-corrected gradient (not the paper's)"),
     "density_relaxation": ("-", "0 <= density_relaxation <= 1", 0.0,
                            "alpha of the PPE density-error relaxation (0: the paper's source)"),
+    "waterline_walls": ("-", " | ".join(WATERLINE_WALLS), "ppe",
+                        "wet wall particles at the waterline (kernel sum below beta rho_ref): a "
+                        "PPE row of Eq. 17 (paper) or the hydrostatic extrapolation of their "
+                        "fluid neighbours (Adami et al. 2012, not the paper's)"),
     "ppe.solver": ("-", " | ".join(PPE_SOLVERS), "amg",
                    "PPE solver: BiCGSTAB with an algebraic-multigrid V-cycle (amg) or a Jacobi "
                    "preconditioner (jacobi), or SuperLU (direct)"),
@@ -109,6 +114,7 @@ class Scene:
     gravity: float = 9.81
     free_surface_gradient: str = "doubled"
     density_relaxation: float = 0.0
+    waterline_walls: str = "ppe"
     ppe_solver: str = "amg"
     ppe_rtol: float = 1.0e-10
     ppe_max_iter: int = 2000
@@ -124,7 +130,8 @@ class Scene:
         out = {k: d[k] for k in ("dr", "depth", "structure", "structure_height", "flume_length",
                                  "t_end", "dt", "cfl", "dt_max", "output_interval", "beta",
                                  "h_over_dr", "viscosity", "density", "gravity",
-                                 "free_surface_gradient", "density_relaxation", "name")}
+                                 "free_surface_gradient", "density_relaxation",
+                                 "waterline_walls", "name")}
         out["snapshots"] = list(d["snapshots"])
         out["snapshot_interval"] = d["snapshot_interval"]
         out["stop"] = d["stop"]
@@ -269,6 +276,8 @@ def scene_from_dict(raw: dict) -> Scene:
                                SURFACE_GRADIENTS)
     relaxation = _number("density_relaxation", raw.get("density_relaxation", 0.0),
                          KEYS["density_relaxation"][1], lo=0, hi=1)
+    waterline_walls = _choice("waterline_walls", raw.get("waterline_walls", "ppe"),
+                              WATERLINE_WALLS)
     ppe = _section(raw, "ppe", ("solver", "rtol", "max_iter"))
     solver = _choice("ppe.solver", ppe.get("solver", "amg"), PPE_SOLVERS)
     rtol = _number("ppe.rtol", ppe.get("rtol", 1e-10), KEYS["ppe.rtol"][1], lo=0, hi=1e-3, lo_open=True)
@@ -285,7 +294,7 @@ def scene_from_dict(raw: dict) -> Scene:
                  output_interval=output_interval, beta=beta, h_over_dr=h_over_dr,
                  viscosity=viscosity, density=density, gravity=gravity,
                  free_surface_gradient=surface_gradient, density_relaxation=relaxation,
-                 ppe_solver=solver,
+                 waterline_walls=waterline_walls, ppe_solver=solver,
                  ppe_rtol=rtol, ppe_max_iter=max_iter, name=name)
 
 

@@ -14,7 +14,10 @@ Row i of an unknown, multiplied by -1 so that the diagonal is positive:
 
 where A_ij are the Eq. 17 pair coefficients (see :func:`isph.operators.laplacian_coefficients`)
 and prescribed neighbours drop out (P_j = 0). With the ``density_relaxation`` option alpha,
-fluid rows add alpha (rho0_i - rho_ref) / (rho_ref dt^2) to the right-hand side.
+fluid rows add alpha (rho0_i - rho_ref) / (rho_ref dt^2) to the right-hand side. With
+``waterline_walls: extrapolated``, the wet wall particles at the waterline (kernel sum below
+beta rho_ref) take Adami's hydrostatic extrapolation of their fluid neighbours as their row
+instead (:func:`_extrapolated_wall_rows`).
 
 The matrix is an M-matrix (positive diagonal, non-positive off-diagonals, weakly diagonally
 dominant rows) but not symmetric, because the dummy mapping adds wall columns to fluid rows
@@ -39,6 +42,7 @@ import numba
 import numpy as np
 
 from ._jit import parallel, prange, serial
+from .kernels import kernel_w
 from .operators import DUMMY, FLUID
 
 # Block length of the deterministic dot products: partial sums over fixed blocks, added in
@@ -104,6 +108,46 @@ def _assemble_rows(kind, parent, prescribed, start, index, coeff, rho0, rho_star
 
 
 @parallel
+def _extrapolated_wall_rows(extrapolated, kind, prescribed, start, index, x, z, h, rho_ref,
+                            gravity, n_rows, tcols, tvals, length, rhs):
+    """Rows of the wall particles marked ``extrapolated`` (the ``waterline_walls:
+    extrapolated`` option, not the paper's) written over their Eq. 17 rows: the wall takes the
+    kernel-weighted pressure of its fluid neighbours carried hydrostatically to its own
+    elevation (Adami, Hu & Adams 2012, their Eq. 27 for a wall at rest),
+
+        P_w sum_f W_wf - sum_f W_wf P_f = rho_ref g sum_f W_wf (z_f - z_w),
+
+    an implicit row of the same system, so the wall's pressure continues the water's linear
+    field to and above the waterline instead of averaging its neighbours. Prescribed fluid
+    neighbours (free surface, P = 0) keep their weight and drop out of the columns."""
+    for i in prange(n_rows):
+        if not extrapolated[i]:
+            continue
+        q = start[i] + i
+        end = q + 1
+        weight = 0.0
+        head = 0.0
+        for k in range(start[i], start[i + 1]):
+            j = index[k]
+            if kind[j] != FLUID:
+                continue
+            wij = kernel_w(math.sqrt((x[i] - x[j]) ** 2 + (z[i] - z[j]) ** 2), h)
+            if wij == 0.0:
+                continue
+            weight += wij
+            head += wij * rho_ref * gravity * (z[j] - z[i])
+            if prescribed[j]:
+                continue
+            tcols[end] = j
+            tvals[end] = -wij
+            end += 1
+        tcols[q] = i
+        tvals[q] = weight
+        length[i] = end - q
+        rhs[i] = head
+
+
+@parallel
 def _compact(start, indptr, tcols, tvals, cols, vals):
     for i in prange(indptr.shape[0] - 1):
         q = start[i] + i
@@ -113,11 +157,13 @@ def _compact(start, indptr, tcols, tvals, cols, vals):
 
 
 def assemble(kind, parent, prescribed, start, index, coeff, rho0, rho_star, dt, relaxation,
-             rho_ref):
+             rho_ref, extrapolated=None, x=None, z=None, h=0.0, gravity=0.0):
     """CSR arrays (indptr, cols, vals; each row's diagonal first, no duplicate columns), the
     right-hand side [1/s^2] and the number of unknown rows of the system described in the
     module docstring. Rows are the non-dummy particles 0 .. n_rows - 1 (fluid, then wall);
-    ``prescribed`` marks particles held at P = 0."""
+    ``prescribed`` marks particles held at P = 0. Wall particles marked ``extrapolated`` get
+    the rows of :func:`_extrapolated_wall_rows` (positions x, z [m], smoothing length h [m],
+    gravity [m/s^2]) instead."""
     n_rows = int(np.count_nonzero(kind != DUMMY))
     room = int(start[n_rows]) + n_rows
     tcols = np.empty(room, dtype=np.int64)
@@ -126,6 +172,9 @@ def assemble(kind, parent, prescribed, start, index, coeff, rho0, rho_star, dt, 
     rhs = np.empty(n_rows)
     _assemble_rows(kind, parent, prescribed, start, index, coeff, rho0, rho_star, dt,
                    relaxation, rho_ref, n_rows, tcols, tvals, length, rhs)
+    if extrapolated is not None:
+        _extrapolated_wall_rows(extrapolated, kind, prescribed, start, index, x, z, h, rho_ref,
+                                gravity, n_rows, tcols, tvals, length, rhs)
     indptr = np.zeros(n_rows + 1, dtype=np.int64)
     np.cumsum(length, out=indptr[1:])
     cols = np.empty(indptr[-1], dtype=np.int64)
@@ -535,9 +584,11 @@ class PressureSolver:
         self.n_builds += 1
 
     def solve(self, kind, parent, prescribed, start, index, coeff, rho0, rho_star, dt, p_guess,
-              relaxation=0.0, rho_ref=1000.0, clock=None) -> PPEResult:
+              relaxation=0.0, rho_ref=1000.0, clock=None, extrapolated=None, x=None, z=None,
+              h=0.0, gravity=0.0) -> PPEResult:
         indptr, cols, vals, rhs, m = assemble(kind, parent, prescribed, start, index, coeff, rho0,
-                                              rho_star, dt, relaxation, rho_ref)
+                                              rho_star, dt, relaxation, rho_ref, extrapolated, x,
+                                              z, h, gravity)
         if clock is not None:
             clock.lap("assembly")
         n_rows = rhs.shape[0]

@@ -64,7 +64,9 @@ def constants_for(scene: Scene, mass: float) -> Constants:
                      rho_ref=reference_density(mass, scene.dr, h), ppe_solver=scene.ppe_solver,
                      ppe_rtol=scene.ppe_rtol, ppe_max_iter=scene.ppe_max_iter,
                      corrected_surface_gradient=scene.free_surface_gradient == "corrected",
-                     density_relaxation=scene.density_relaxation, dr=scene.dr)
+                     density_relaxation=scene.density_relaxation,
+                     extrapolated_waterline_walls=scene.waterline_walls == "extrapolated",
+                     dr=scene.dr)
 
 
 def time_step(scene: Scene, state: Particles) -> float:

@@ -14,6 +14,11 @@ to still water and to the solitary wave):
 - ``density_relaxation = alpha > 0``: the PPE source of fluid rows gains
   alpha (rho_ref - rho0_i) / (rho_ref dt^2), which pulls accumulated density error back
   towards rho_ref (alpha = 1 is the density-invariant source of Shao & Lo 2003).
+
+A third, ``waterline_walls = "extrapolated"``, gives the wet wall particles at the waterline
+(intermediate kernel sum below beta rho_ref) the hydrostatic extrapolation of their fluid
+neighbours as their PPE row (Adami, Hu & Adams 2012) instead of Eq. 17; with the other two it
+holds still water in a flat flume (README, "Still water over 10 s").
 """
 from __future__ import annotations
 
@@ -49,6 +54,7 @@ class Constants:
     ppe_max_iter: int
     corrected_surface_gradient: bool = False
     density_relaxation: float = 0.0
+    extrapolated_waterline_walls: bool = False
     dr: float | None = None   # initial particle spacing [m] (sizes the neighbour search)
 
 
@@ -163,9 +169,13 @@ def advance(state: Particles, c: Constants, dt: float, flume: Flume,
     clock.lap("densities")
     if work.ppe is None:
         work.ppe = ppe.PressureSolver(c.ppe_solver, c.ppe_rtol, c.ppe_max_iter)
+    extrapolated = None
+    if c.extrapolated_waterline_walls:  # wet walls at the waterline: Adami's extrapolation
+        extrapolated = (kind == WALL) & ~free_surface & (rho_star < c.beta * c.rho_ref)
     sol = work.ppe.solve(kind, parent, free_surface, start_s, index_s, coeff, rho0, rho_star, dt,
                          state.p, relaxation=c.density_relaxation, rho_ref=c.rho_ref,
-                         clock=clock)
+                         clock=clock, extrapolated=extrapolated, x=x_star, z=z_star, h=c.h,
+                         gravity=c.gravity)
 
     # 6. Correction, Eqs. 10 and 16 (doubled on the free surface): u^{n+1} = u* + du**.
     gx, gz = pressure_gradient(x_star, z_star, sol.pressure, rho_star_pair, kind, parent,

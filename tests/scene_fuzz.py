@@ -23,7 +23,8 @@ KEYS = ["dr", "depth", "wave.amplitude", "wave.velocity", "wave.theory", "wave.t
         "wave.crest_x", "structure",
         "structure_height", "flume_length", "t_end", "dt", "cfl", "dt_max", "snapshots",
         "snapshot_interval", "output_interval", "beta", "h_over_dr", "viscosity", "density",
-        "gravity", "free_surface_gradient", "density_relaxation", "ppe.solver", "ppe.rtol",
+        "gravity", "free_surface_gradient", "density_relaxation", "waterline_walls", "ppe.solver",
+        "ppe.rtol",
         "ppe.max_iter", "stop", "name", "wave", "ppe"]
 TAGS = ["!!python/object:os.system {}", "!!python/object/apply:os.system ['true']",
         "!!python/name:os.system", "!!python/tuple [1, 2]", "!!binary aGVsbG8=",

@@ -47,6 +47,7 @@ def with_(**changes):
     (with_(structure=None), ["'structure'", "missing"]),
     (with_(beta=0.5), ["'beta'", "0.8 < beta < 0.99"]),
     (with_(ppe={"solver": "cg"}), ["'ppe.solver'", "amg"]),
+    (with_(waterline_walls="adami"), ["'waterline_walls'", "'adami'", "ppe, extrapolated"]),
 ])
 def test_bad_scene_is_refused_with_key_value_and_range(raw, words):
     with pytest.raises(SceneError) as err:

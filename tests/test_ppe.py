@@ -152,3 +152,58 @@ def test_one_neighbour_list_per_step_equals_two(monkeypatch):
     assert np.abs(one.x - two.x).max() <= 1e-9 * scale
     assert np.abs(one.z - two.z).max() <= 1e-9 * scale
     assert np.abs(one.p - two.p).max() <= 1e-6 * np.abs(two.p).max()
+
+
+def test_extrapolated_waterline_walls_continue_a_hydrostatic_field():
+    """``waterline_walls: extrapolated``: the rows of the wet wall particles at the waterline
+    are Adami's extrapolation, sum_f W_wf (P_w - P_f) = rho g sum_f W_wf (z_f - z_w), so the
+    hydrostatic field P = rho g (d - z) satisfies them exactly (to rounding) whatever the
+    weights; their only columns are fluid neighbours, a prescribed fluid neighbour keeps its
+    weight on the diagonal, and every other row is the Eq. 17 row it was."""
+    from isph.kernels import kernel_w
+
+    sc = scene_from_dict({"dr": 0.02, "depth": 0.2, "structure": "vertical", "t_end": 0.1,
+                          "dt": 0.001})
+    st, _ = build_particles(sc)
+    c = constants_for(sc, st.mass)
+    kind, x, z = st.kind, st.x, st.z
+    start, index = neighbour_list(x, z, SUPPORT * c.h)
+    rho = density_summation(x, z, start, index, c.mass, c.h)
+    pair = np.where(kind == FLUID, rho, c.rho_ref)
+    coeff = laplacian_coefficients(x, z, pair, start, index, c.mass, c.h, c.eta)
+    wet = wet_walls(x, z, kind, start, index, SUPPORT * c.h)
+    mask = (kind == WALL) & wet & (rho < c.beta * c.rho_ref)
+    assert 4 <= np.count_nonzero(mask) <= 20   # a few rows at each end wall's waterline
+    assert np.all(z[mask] > 0.2 - 4 * 0.02)
+    surface = (kind == FLUID) & (rho < c.beta * c.rho_ref)
+    args = (kind, st.parent, None, start, index, coeff, rho, rho, 0.001, 0.0, c.rho_ref)
+    n_rows = int(np.count_nonzero(kind != 2))
+    hydro = c.rho_ref * c.gravity * (0.2 - z[:n_rows])
+
+    # no fluid prescribed: the hydrostatic field satisfies every extrapolated row
+    dry = (kind == WALL) & ~wet
+    ip, cl, vl, rhs, _ = ppe.assemble(*args[:2], dry, *args[3:], mask, x, z, c.h, c.gravity)
+    a = sp.csr_matrix((vl, cl, ip), shape=(n_rows, n_rows))
+    rows = np.flatnonzero(mask[:n_rows])
+    misfit = (a @ hydro - rhs)[rows]
+    assert np.abs(misfit).max() <= 1e-12 * c.rho_ref * c.gravity * 0.2 * a.diagonal()[rows].max()
+    for i in rows:
+        cols_i = cl[ip[i]:ip[i + 1]]
+        assert cols_i[0] == i and np.all(kind[cols_i[1:]] == FLUID)
+
+    # the surface particles prescribed: out of the columns, still on the diagonal
+    prescribed = dry | surface
+    ip, cl, vl, rhs, _ = ppe.assemble(*args[:2], prescribed, *args[3:], mask, x, z, c.h, c.gravity)
+    plain = ppe.assemble(*args[:2], prescribed, *args[3:])
+    for i in rows:
+        nb = index[start[i]:start[i + 1]]
+        nb = nb[kind[nb] == FLUID]
+        w = np.array([kernel_w(np.hypot(x[i] - x[j], z[i] - z[j]), c.h) for j in nb])
+        assert vl[ip[i]] == pytest.approx(w.sum(), rel=1e-12)
+        assert not np.any(prescribed[cl[ip[i] + 1:ip[i + 1]]])
+        assert rhs[i] == pytest.approx(c.rho_ref * c.gravity * (w * (z[nb] - z[i])).sum(),
+                                       rel=1e-12)
+    others = np.flatnonzero(~mask[:n_rows])
+    a_opt = sp.csr_matrix((vl, cl, ip), shape=(n_rows, n_rows))[others]
+    a_ref = sp.csr_matrix((plain[2], plain[1], plain[0]), shape=(n_rows, n_rows))[others]
+    assert abs(a_opt - a_ref).max() == 0.0 and np.array_equal(rhs[others], plain[3][others])
