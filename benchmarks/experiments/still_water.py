@@ -23,7 +23,24 @@ PHASE: still2 | still10 (flat flume, d = 0.2 m, dr = 0.02 m, 2 or 10 s) | wave (
   (``=2``: the wet walls within 2h of a free-surface fluid particle instead, which on an
   inclined face are the ones near the waterline, not the whole face);
   ``step.RELAX_MASK=1``: ``density_relaxation`` only on fluid rows with no free-surface fluid
-  particle within 2h.
+  particle within 2h (``=2``: with no wall particle of the structure's face within 2h);
+  ``step.WALL_EXTRAP=3``: as 1, but the extrapolated walls above the kernel-weighted mean
+  level of their fluid neighbours are held at P = 0 instead;
+  ``step.CLIP=1``: wall and dummy pressures clipped at 0 after the solve;
+  ``step.SURF_P=1``: free-surface fluid particles held at rho g dr / 2 instead of 0;
+  ``step.BLEND=b``: with ``free_surface_gradient: corrected``, b times the corrected gradient
+  plus (1 - b) times the doubled Eq. 16 on surface particles;
+  ``step.ALLCORR=1`` / ``step.BAND=1``: the corrected gradient on every fluid particle / also
+  on the fluid within 2h of a surface particle; ``step.DIFF=1``: the difference form
+  sum_j V_j (P_j - P_i) grad W_ij / rho_i on the fluid that is not on the surface;
+  ``step.SHIFT=A``: Fickian particle shifting dr_i = -A h^2 grad C_i after each move, its
+  normal part removed on and next to the surface, capped at 0.1 dr (after Lind et al. 2012);
+  ``step.DAMP_STEPS=N`` (``step.DAMP_FACTOR=f``, 0.95): fluid velocities multiplied by f in
+  the first N steps (a damped settling); ``step.NOISE=e``: fluid positions moved by uniform
+  noise of +-e dr before the first step (seed 1).
+
+With ``structure=...`` (a slope) the displacements are also given from t = 1 s, once the
+lattice has settled against the face (issue 7's measure).
 """
 import sys
 
@@ -52,15 +69,19 @@ def scene_keys(pairs):
 
 
 def still_water(options, t_end):
+    times = [0.0, 1.0] if t_end > 1.0 else [0.0]
     rec, st, fl = simulate(scene_from_dict({**BASE, **options, "t_end": t_end,
-                                            "snapshots": [0.0]}))
+                                            "snapshots": times}))
     f = st.kind == FLUID
-    disp = np.hypot(st.x[f] - rec.snapshots["x"][0][f], st.z[f] - rec.snapshots["z"][0][f])
+    disp = [np.hypot(st.x[f] - rec.snapshots["x"][k][f], st.z[f] - rec.snapshots["z"][k][f])
+            / BASE["dr"] for k in range(len(times))]
     bed = (st.kind == WALL) & (st.z < 0) & (st.x > 0.06) & (st.x < fl.x_toe - 0.06)
     volume = (st.mass / st.rho[f]).sum() / (st.mass / rec.snapshots["rho"][0][f]).sum() - 1
-    return (f"max / mean displacement {disp.max() / BASE['dr']:.2f} / "
-            f"{disp.mean() / BASE['dr']:.3f} dr, bed p {st.p[bed].mean() / (1000 * 9.81 * 0.2):.3f}"
-            f" rho g d, volume {volume:+.2%}, {rec.status}")
+    later = (f" (from 1 s: {disp[1].max():.2f} / {disp[1].mean():.3f})"
+             if len(times) > 1 and options.get("structure", "none") != "none" else "")
+    return (f"max / mean displacement {disp[0].max():.2f} / {disp[0].mean():.3f} dr{later}, "
+            f"bed p {st.p[bed].mean() / (1000 * 9.81 * 0.2):.3f} rho g d, volume {volume:+.2%}, "
+            f"{rec.status}")
 
 
 def wave(options):
