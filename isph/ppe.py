@@ -190,8 +190,10 @@ def assemble(kind, parent, prescribed, start, index, coeff, rho0, rho_star, dt, 
 # Each kernel has a parallel and a serial body with the same arithmetic; a parallel launch costs
 # microseconds, more than the work on a small level, so the serial one runs on one thread and
 # on levels below PARALLEL_ROWS rows. The dot products sum fixed blocks in block order in both,
-# so every variant gives the same bits.
-PARALLEL_ROWS = 4096
+# so every variant gives the same bits. Waking a passive thread costs 70-100 us on a small
+# virtual machine (benchmarks/threads_latency.txt), as much as the work of a level of about
+# 10,000 rows: at dr = 0.005 m only level 0 (36,000 rows) is split, not level 1 (8,800).
+PARALLEL_ROWS = 16384
 
 
 @serial
