@@ -30,7 +30,9 @@ PHASE: still2 | still10 (flat flume, d = 0.2 m, dr = 0.02 m, 2 or 10 s) | wave (
   ``step.SURF_P=1``: free-surface fluid particles held at rho g dr / 2 instead of 0;
   ``step.SURF_DEPTH=s``: free-surface fluid particles held at s rho g (delta - dr/2), delta
   their depth below the surface read off their kernel sum (0.785 rho_ref on the lattice's top
-  row, 0.997 on the next; linear between, clipped to 0-1.5 dr);
+  row, 0.997 on the next; linear between, clipped to 0-1.5 dr); ``step.SURF_LEVEL=s``: held at
+  s rho g delta, delta the distance along the surface normal (from the fluid's kernel
+  gradient) to the kernel-weighted mean position of the particle's surface neighbours;
   ``step.BLEND=b``: with ``free_surface_gradient: corrected``, b times the corrected gradient
   plus (1 - b) times the doubled Eq. 16 on surface particles;
   ``step.ALLCORR=1`` / ``step.BAND=1``: the corrected gradient on every fluid particle / also
