@@ -86,8 +86,9 @@ timestep:
 # more once it is not (most of it the three dr = 0.005 m runs).
 # A run with the scene of another study's run (the convergence runs, the Table 2 runs of
 # tests 5 and 21 at dr = 0.02 m, the run-up convergence runs) uses that file instead of a new
-# run. 90 new runs, estimated ~18 min of core time at 2-4 us per particle-step and 3 s start
-# each, one thread (isph.tradeoff.estimated_cost; the shared runs, among them the run-up
+# run. 109 new runs, estimated ~36 min of core time on one thread by isph.resources' cost per
+# particle-step (about 1.5 times the measured one) and 3 s start each (28 min measured at
+# the last regeneration; isph.tradeoff.estimated_cost; the shared runs, among them the run-up
 # convergence study that `runup_reference` reads, are not counted).
 tradeoff:
   tests: [5, 21]

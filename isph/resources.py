@@ -16,8 +16,10 @@ one thread: 225-250 MB at 650-25 000 particles, 1.1 kB more per particle; the co
 below are about twice that, so that the estimate errs on the high side.
 
 Time: particle-steps times a cost per particle-step that grows slowly with the PPE
-iterations: 1.5 + 0.025 sqrt(N) us, about 1.5 times the one-thread costs measured in
-``benchmarks/speed.txt`` (1.8 us at 2943 particles, 2.5 at 10 219, 4.0 at 37 887).
+iterations: 1.5 + 0.025 sqrt(N) us (:func:`us_per_particle_step`), about 1.5 times the
+one-thread costs measured in ``benchmarks/speed.txt`` (1.8 us at 2943 particles, 2.5 at
+10 219, 4.0 at 37 887). The workflow's job priorities and runtime requests and the trade-off
+study's cost estimate use the same model, on raw scene dicts (:func:`raw_steps`).
 """
 from __future__ import annotations
 
@@ -59,6 +61,23 @@ def particle_count(scene: Scene) -> float:
     return fluid_area / dr ** 2 + 3.0 * faces / dr
 
 
+def us_per_particle_step(n_particles: float) -> float:
+    """One-thread wall time of one particle for one step [us] in a run of ``n_particles``."""
+    return 1.5 + 0.025 * math.sqrt(n_particles)
+
+
+def raw_steps(raw: dict, u_max: float | None = None) -> float:
+    """Steps of a raw (unvalidated) scene to t_end: t_end / dt; with dt: cfl,
+    t_end / min(dt_max, C dr / u_max), or without a speed guess t_end / (dt_max / 2)."""
+    t_end = float(raw["t_end"])
+    if raw["dt"] != "cfl":
+        return t_end / float(raw["dt"])
+    dt_max = float(raw.get("dt_max", 0.001))
+    if u_max is None:
+        return t_end / (0.5 * dt_max)
+    return t_end / min(dt_max, float(raw.get("cfl", 0.1)) * float(raw["dr"]) / u_max)
+
+
 def estimate(scene: Scene) -> Estimate:
     """Memory [bytes] and wall time [s] a run of ``scene`` needs; see the module docstring."""
     from .simulation import output_times_count, snapshot_count
@@ -70,7 +89,7 @@ def estimate(scene: Scene) -> Estimate:
         n_snap = snapshot_count(scene) + 1  # a diverged run adds the state that failed
         memory = (BASE_BYTES + BYTES_PER_PARTICLE * n + 2.0 * n_snap * 6 * 8 * n
                   + BYTES_PER_STEP * n_steps + BYTES_PER_OUTPUT * output_times_count(scene))
-        seconds = n * n_steps * (1.5 + 0.025 * math.sqrt(n)) * 1e-6
+        seconds = n * n_steps * us_per_particle_step(n) * 1e-6
     return Estimate(n, n_steps, scene.dt != "cfl", memory, seconds)
 
 

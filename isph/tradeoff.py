@@ -37,6 +37,7 @@ import xarray as xr
 
 from . import theory
 from .io import read_netcdf
+from .resources import raw_steps, us_per_particle_step
 from .stability import _merge, _var as cf_variable
 from .study import _attrs, _run_provenance, convergence_scene, crest_errors, runup_scene
 
@@ -237,18 +238,6 @@ def counted_scene(raw: dict) -> dict:
     return out
 
 
-def estimated_steps(raw: dict, u_max: float | None = None) -> float:
-    """Steps of a scene to t_end: t_end / dt; with dt: cfl, t_end / min(dt_max, C dr / u_max),
-    or without a speed guess t_end / (dt_max / 2) (as the workflow's runtime request)."""
-    t_end = float(raw["t_end"])
-    if raw["dt"] != "cfl":
-        return t_end / float(raw["dt"])
-    dt_max = float(raw.get("dt_max", 0.001))
-    if u_max is None:
-        return t_end / (0.5 * dt_max)
-    return t_end / min(dt_max, float(raw.get("cfl", 0.1)) * float(raw["dr"]) / u_max)
-
-
 def reference_settings(config: dict) -> tuple[list, dict]:
     """(input files, keyword arguments of :func:`reference_from_file`) of config
     ``tradeoff.runup_reference``; ([], {}) when its file is null."""
@@ -264,16 +253,18 @@ def own_runs(entries) -> dict:
     return {Path(e.file).stem: e.scene for e in entries if e.own and Path(e.file).stem == e.name}
 
 
-def estimated_cost(entries, particles, us_per_particle_step=3.0, startup_s=3.0, u_max=None):
-    """Rough core seconds of each own run: ``particles(scene)`` times the steps (t_end / dt;
-    with dt: cfl, t_end / min(dt_max, C dr / u_max) with ``u_max`` a guess per case) times
-    ``us_per_particle_step``, plus ``startup_s``. An upper bound for a run that stops early."""
+def estimated_cost(entries, particles, startup_s=3.0, u_max=None):
+    """Rough core seconds of each own run: ``particles(scene)`` times the steps
+    (:func:`isph.resources.raw_steps`, ``u_max`` a speed guess per case for dt: cfl) times the
+    cost per particle-step of :func:`isph.resources.us_per_particle_step`, plus ``startup_s``.
+    An upper bound for a run that stops early."""
     out = {}
     for e in entries:
         if not e.own or Path(e.file).stem != e.name:
             continue
-        steps = estimated_steps(e.scene, (u_max or {}).get(e.case, 1.0))
-        out[e.name] = startup_s + us_per_particle_step * 1e-6 * particles(e.scene) * steps
+        n = particles(e.scene)
+        steps = raw_steps(e.scene, (u_max or {}).get(e.case, 1.0))
+        out[e.name] = startup_s + us_per_particle_step(n) * 1e-6 * n * steps
     return out
 
 

@@ -48,37 +48,40 @@ def mem_mb(raw_scene):
     return int(1000 + 0.05 * particles(raw_scene))
 
 
-def estimated_steps(raw_scene):
-    """Steps a run takes, t_end / dt; with dt: cfl the step count is unknown, and it is taken as
-    twice t_end / dt_max."""
-    dt = raw_scene["dt"]
-    if dt == "cfl":
-        dt = 0.5 * float(raw_scene.get("dt_max", 0.001))
-    return float(raw_scene["t_end"]) / float(dt)
+# One cost model for every job (isph.resources: the one-thread cost per particle-step, about 1.5
+# times the measured one, and the step count of a raw scene): its estimated seconds are its
+# Snakemake priority, so the longest jobs start first (with -j2 the dr = 0.005 m convergence
+# run once started last and ran alone for its last 2 min), and RUNTIME_MARGIN times them, plus
+# 10 min for start and output, is the wall time it asks a cluster for.
+RUNTIME_MARGIN = 4
 
 
-def runtime_min(raw_scene):
-    """Wall time to request [min]: 20 us per particle and step, twice the cost measured at
-    dr = 0.005 m (README, "Speed against accuracy"), and 10 min for start and output."""
-    return int(10 + 20e-6 * particles(raw_scene) * estimated_steps(raw_scene) / 60)
+def work_seconds(raw_scene, count_scene=None):
+    """Estimated one-thread seconds of a run of ``raw_scene``; its particles are counted on
+    ``count_scene`` (the same scene by default; a trade-off run counts them on its spacing's
+    scene, isph.tradeoff.counted_scene)."""
+    from isph.resources import raw_steps, us_per_particle_step
+
+    n = particles(count_scene or raw_scene)
+    return 1e-6 * us_per_particle_step(n) * n * raw_steps(raw_scene)
 
 
-def work_priority(raw_scene, steps=None):
-    """A simulation job's priority: its estimated seconds on one thread (2 us per particle and
-    step at dr = 0.02 m, growing as dr^-1/2 as measured down to 0.005 m). Snakemake starts the
-    highest first, so that the longest runs do not end a study with one core left idle (with
-    -j2 the dr = 0.005 m convergence run started last and ran alone for its last 2 min)."""
-    if steps is None:
-        steps = estimated_steps(raw_scene)
-    us = 2.0 * (0.02 / float(raw_scene["dr"])) ** 0.5
-    return max(1, int(us * 1e-6 * particles(raw_scene) * steps))
+def work_priority(raw_scene, count_scene=None):
+    """A simulation job's priority: its estimated seconds (work_seconds)."""
+    return max(1, int(work_seconds(raw_scene, count_scene)))
 
 
-def tradeoff_priority(raw_scene):
-    """work_priority of a trade-off run, whose step count depends on its setting."""
+def runtime_min(raw_scene, count_scene=None):
+    """Wall time to request [min]."""
+    return int(10 + RUNTIME_MARGIN * work_seconds(raw_scene, count_scene) / 60)
+
+
+def tradeoff_job(raw_scene, per_run):
+    """work_priority or runtime_min of a trade-off run, its particles counted on its spacing's
+    scene (isph.tradeoff.counted_scene: the same count for all its settings)."""
     from isph import tradeoff
 
-    return work_priority(tradeoff.counted_scene(raw_scene), tradeoff.estimated_steps(raw_scene))
+    return per_run(raw_scene, tradeoff.counted_scene(raw_scene))
 
 
 def run_code_hash(script):

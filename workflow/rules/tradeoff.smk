@@ -9,7 +9,7 @@ from isph import tradeoff as _tradeoff
 
 # The plan (isph.tradeoff.plan), made once and only when a rule of this target asks for it,
 # so that `snakemake` of `all` never builds it. Particles are counted once per case and
-# spacing (isph.tradeoff.counted_scene); steps as common.smk's runtime_min.
+# spacing (isph.tradeoff.counted_scene); priority and runtime from common.smk's work_seconds.
 TRADEOFF_PLAN = functools.lru_cache(maxsize=None)(
     lambda: _tradeoff.plan(config, _tradeoff.known_runs(config))
 )
@@ -42,16 +42,10 @@ rule tradeoff_run:
         scene=lambda w: TRADEOFF_RUNS()[w.name],
         solver=SOLVER,
     threads: 1
-    priority: lambda w: tradeoff_priority(TRADEOFF_RUNS()[w.name])
+    priority: lambda w: tradeoff_job(TRADEOFF_RUNS()[w.name], work_priority)
     resources:
         mem_mb=lambda w: mem_mb(_tradeoff.counted_scene(TRADEOFF_RUNS()[w.name])),
-        runtime=lambda w: int(
-            10
-            + 20e-6
-            * particles(_tradeoff.counted_scene(TRADEOFF_RUNS()[w.name]))
-            * _tradeoff.estimated_steps(TRADEOFF_RUNS()[w.name])
-            / 60
-        ),
+        runtime=lambda w: tradeoff_job(TRADEOFF_RUNS()[w.name], runtime_min),
     conda:
         "../envs/isph.yaml"
     log:
