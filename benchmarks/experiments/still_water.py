@@ -41,7 +41,8 @@ PHASE: still2 | still10 (flat flume, d = 0.2 m, dr = 0.02 m, 2 or 10 s) | wave (
   on the fluid within 2h of a surface particle; ``step.DIFF=1``: the difference form
   sum_j V_j (P_j - P_i) grad W_ij / rho_i on the fluid that is not on the surface;
   ``step.SHIFT=A``: Fickian particle shifting dr_i = -A h^2 grad C_i after each move, its
-  normal part removed on and next to the surface, capped at 0.1 dr (after Lind et al. 2012);
+  normal part removed on and next to the surface, capped at 0.1 dr (after Lind et al. 2012;
+  ``step.SHIFT_U=1`` also corrects the velocity by the shift, u += (dr . grad) u);
   ``step.DAMP_STEPS=N`` (``step.DAMP_FACTOR=f``, 0.95): fluid velocities multiplied by f in
   the first N steps (a damped settling); ``step.NOISE=e``: fluid positions moved by uniform
   noise of +-e dr before the first step (seed 1).
