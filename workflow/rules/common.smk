@@ -42,10 +42,17 @@ def _particles(scene_text):  # once per scene: laying the walls of dr = 0.005 m 
     return fluid_lattice(scene, flume)[0].size + solid_particles(flume)[0].size
 
 
+MEMORY_MARGIN = 2
+
+
 def mem_mb(raw_scene):
-    """Memory to request [MB]: 1 GB for Python, Numba and scipy, and 50 kB a particle (neighbour
-    lists, the PPE matrix and its solver), twice what a run needs; 39 000 particles get 3 GB."""
-    return int(1000 + 0.05 * particles(raw_scene))
+    """Memory to request [MB]: MEMORY_MARGIN times the run's own guard estimate
+    (isph.resources.estimate: Python, the libraries and a cold JIT compile, the step's arrays per
+    particle, the snapshots), itself about twice the peak measured."""
+    from isph import scene_from_dict
+    from isph.resources import estimate
+
+    return int(MEMORY_MARGIN * estimate(scene_from_dict(raw_scene)).memory_bytes / 1e6)
 
 
 # One cost model for every job (isph.resources: the one-thread cost per particle-step, about 1.5
