@@ -35,8 +35,7 @@ PHASE: still2 | still10 (flat flume, d = 0.2 m, dr = 0.02 m, 2 or 10 s) | wave (
   gradient) to the kernel-weighted mean position of the particle's surface neighbours;
   ``step.DIVSRC=1``: the PPE source -div(u*)/dt, the SPH divergence of the predicted velocity
   at r*, instead of the density change (rho* - rho0) / (rho0 dt^2);
-  ``scenes.LINES=n`` (in isph/scenes.py, not step; set it in a script before the flume is
-  built): n lines of wall and dummy particles along each face instead of 3;
+  ``scenes.LINES=n``: n lines of wall and dummy particles along each face instead of 3;
   ``step.BLEND=b``: with ``free_surface_gradient: corrected``, b times the corrected gradient
   plus (1 - b) times the doubled Eq. 16 on surface particles;
   ``step.ALLCORR=1`` / ``step.BAND=1``: the corrected gradient on every fluid particle / also
@@ -56,7 +55,7 @@ import sys
 
 import numpy as np
 
-from isph import scene_from_dict, step, theory
+from isph import scene_from_dict, scenes, step, theory
 from isph._jit import set_threads
 from isph.operators import FLUID, WALL
 from isph.simulation import simulate
@@ -70,6 +69,9 @@ def scene_keys(pairs):
         key, value = pair.split("=", 1)
         if key.startswith("step."):
             setattr(step, key[len("step."):], float(value))
+            continue
+        if key.startswith("scenes."):  # a switch of the flume builder (isph/scenes.py)
+            setattr(scenes, key[len("scenes."):], int(value))
             continue
         try:
             out[key] = float(value)
