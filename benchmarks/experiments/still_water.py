@@ -36,6 +36,8 @@ PHASE: still2 | still10 (flat flume, d = 0.2 m, dr = 0.02 m, 2 or 10 s) | wave (
   ``step.DIVSRC=1``: the PPE source -div(u*)/dt, the SPH divergence of the predicted velocity
   at r*, instead of the density change (rho* - rho0) / (rho0 dt^2);
   ``scenes.LINES=n``: n lines of wall and dummy particles along each face instead of 3;
+  ``step.VFILT=eps``: after the correction, every fluid velocity moves towards its fluid
+  neighbours' kernel average, u_i += eps sum_j V_j (u_j - u_i) W_ij (a particle-scale filter);
   ``step.BLEND=b``: with ``free_surface_gradient: corrected``, b times the corrected gradient
   plus (1 - b) times the doubled Eq. 16 on surface particles;
   ``step.ALLCORR=1`` / ``step.BAND=1``: the corrected gradient on every fluid particle / also
