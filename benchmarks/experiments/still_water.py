@@ -40,7 +40,8 @@ PHASE: still2 | still10 (flat flume, d = 0.2 m, dr = 0.02 m, 2 or 10 s) | wave (
   neighbours' kernel average, u_i += eps sum_j V_j (u_j - u_i) W_ij (a particle-scale filter);
   ``step.VFILT_MASK=1``: the filter only on fluid with no surface particle within 2h; ``=2``:
   its weight on particle i times clip((F_i / rho_ref - 0.5) / 0.3, 0, 1), F_i the fluid's
-  kernel sum;
+  kernel sum; ``step.VFILT_LIN=1``: the filter on u minus its local linear part (the
+  kernel-corrected velocity gradient), so that a linear velocity field is left alone;
   ``step.BLEND=b``: with ``free_surface_gradient: corrected``, b times the corrected gradient
   plus (1 - b) times the doubled Eq. 16 on surface particles;
   ``step.ALLCORR=1`` / ``step.BAND=1``: the corrected gradient on every fluid particle / also
