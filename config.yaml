@@ -88,8 +88,9 @@ timestep:
 # tests 5 and 21 at dr = 0.02 m, the run-up convergence runs) uses that file instead of a new
 # run. 109 new runs, estimated ~36 min of core time on one thread by isph.resources' cost per
 # particle-step (about 1.5 times the measured one) and 3 s start each (28 min measured at
-# the last regeneration; isph.tradeoff.estimated_cost; the shared runs, among them the run-up
-# convergence study that `runup_reference` reads, are not counted).
+# the last regeneration; isph.resources' us_per_particle_step x particle_count x raw_steps,
+# with u_max = 1 m/s for dt: cfl, over isph.tradeoff.own_runs; the shared runs, among them
+# the run-up convergence study that `runup_reference` reads, are not counted).
 tradeoff:
   tests: [5, 21]
   # The scheme axis: named overlays of scene keys over scene_defaults ("default" is

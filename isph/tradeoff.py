@@ -37,7 +37,6 @@ import xarray as xr
 
 from . import theory
 from .io import read_netcdf
-from .resources import raw_steps, us_per_particle_step
 from .stability import _merge, _var as cf_variable
 from .study import _attrs, _run_provenance, convergence_scene, crest_errors, runup_scene
 
@@ -251,21 +250,6 @@ def reference_settings(config: dict) -> tuple[list, dict]:
 def own_runs(entries) -> dict:
     """Name -> raw scene of the runs this study makes itself (one per distinct scene)."""
     return {Path(e.file).stem: e.scene for e in entries if e.own and Path(e.file).stem == e.name}
-
-
-def estimated_cost(entries, particles, startup_s=3.0, u_max=None):
-    """Rough core seconds of each own run: ``particles(scene)`` times the steps
-    (:func:`isph.resources.raw_steps`, ``u_max`` a speed guess per case for dt: cfl) times the
-    cost per particle-step of :func:`isph.resources.us_per_particle_step`, plus ``startup_s``.
-    An upper bound for a run that stops early."""
-    out = {}
-    for e in entries:
-        if not e.own or Path(e.file).stem != e.name:
-            continue
-        n = particles(e.scene)
-        steps = raw_steps(e.scene, (u_max or {}).get(e.case, 1.0))
-        out[e.name] = startup_s + us_per_particle_step(n) * 1e-6 * n * steps
-    return out
 
 
 # --------------------------------------------------------------------------------------------
