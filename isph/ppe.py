@@ -119,7 +119,11 @@ def _extrapolated_wall_rows(extrapolated, kind, prescribed, start, index, x, z, 
 
     an implicit row of the same system, so the wall's pressure continues the water's linear
     field to and above the waterline instead of averaging its neighbours. Prescribed fluid
-    neighbours (free surface, P = 0) keep their weight and drop out of the columns."""
+    neighbours (free surface, P = 0) keep their weight and drop out of the columns. Units:
+    W [1/m^2], P [Pa], rho_ref g (z_f - z_w) [Pa], so the row is in Pa/m^2, not the 1/s^2 of
+    the Eq. 17 rows it replaces. It is not rescaled to their size, so with the option on these
+    few rows hold most of ||b|| (99.7 % in the 2 m still-water flume at dr = 0.02 m) and the
+    relative tolerance is looser on the fluid rows than its value says (about 12 times there)."""
     for i in prange(n_rows):
         if not extrapolated[i]:
             continue

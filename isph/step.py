@@ -159,7 +159,8 @@ def advance(state: Particles, c: Constants, dt: float, flume: Flume,
     #    particle is held at P = 0 too when it has no fluid neighbour (a dry face); a wet one
     #    stays in the PPE even under a thin film, whose push into the wall only its pressure
     #    can stop.
-    free_surface = np.where(fluid, rho_star < c.beta * c.rho_ref,
+    short = rho_star < c.beta * c.rho_ref   # Eq. 19's test, on every kind
+    free_surface = np.where(fluid, short,
                             (kind == WALL) & ~wet_walls(x_star, z_star, kind, start_s, index_s,
                                                         radius))
 
@@ -171,7 +172,7 @@ def advance(state: Particles, c: Constants, dt: float, flume: Flume,
         work.ppe = ppe.PressureSolver(c.ppe_solver, c.ppe_rtol, c.ppe_max_iter)
     extrapolated = None
     if c.extrapolated_waterline_walls:  # wet walls at the waterline: Adami's extrapolation
-        extrapolated = (kind == WALL) & ~free_surface & (rho_star < c.beta * c.rho_ref)
+        extrapolated = (kind == WALL) & ~free_surface & short
     sol = work.ppe.solve(kind, parent, free_surface, start_s, index_s, coeff, rho0, rho_star, dt,
                          state.p, relaxation=c.density_relaxation, rho_ref=c.rho_ref,
                          clock=clock, extrapolated=extrapolated, x=x_star, z=z_star, h=c.h,
