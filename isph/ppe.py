@@ -17,7 +17,8 @@ and prescribed neighbours drop out (P_j = 0). With the ``density_relaxation`` op
 fluid rows add alpha (rho0_i - rho_ref) / (rho_ref dt^2) to the right-hand side. With
 ``waterline_walls: extrapolated``, the wet wall particles at the waterline (kernel sum below
 beta rho_ref) take Adami's hydrostatic extrapolation of their fluid neighbours as their row
-instead (:func:`_extrapolated_wall_rows`).
+instead, scaled so that its diagonal is that of the Eq. 17 row it replaces and it is in the
+same 1/s^2 as the others (:func:`_extrapolated_wall_rows`).
 
 The matrix is an M-matrix (positive diagonal, non-positive off-diagonals, weakly diagonally
 dominant rows) but not symmetric, because the dummy mapping adds wall columns to fluid rows
@@ -119,15 +120,27 @@ def _extrapolated_wall_rows(extrapolated, kind, prescribed, start, index, x, z, 
 
     an implicit row of the same system, so the wall's pressure continues the water's linear
     field to and above the waterline instead of averaging its neighbours. Prescribed fluid
-    neighbours (free surface, P = 0) keep their weight and drop out of the columns. Units:
-    W [1/m^2], P [Pa], rho_ref g (z_f - z_w) [Pa], so the row is in Pa/m^2, not the 1/s^2 of
-    the Eq. 17 rows it replaces. It is not rescaled to their size, so with the option on these
-    few rows hold most of ||b|| (99.7 % in the 2 m still-water flume at dr = 0.02 m) and the
-    relative tolerance is looser on the fluid rows than its value says (about 12 times there)."""
+    neighbours (free surface, P = 0) keep their weight and drop out of the columns.
+
+    As written, with W [1/m^2], P [Pa] and rho_ref g (z_f - z_w) [Pa], the row is in Pa/m^2:
+    in the still-water flume at dr = 0.02 m its diagonal sum_f W_wf is up to about 430 1/m^2
+    (110 typical) and its right-hand side about 2e4, against Eq. 17 diagonals of 3.5-7 m/kg.
+    Unscaled, these few rows held almost all of ||b|| (99.7 % there) and made the relative
+    tolerance about 12 times looser on the fluid rows than its value says. The row is
+    therefore multiplied through (diagonal, off-diagonals and right-hand side) by
+    eq17 / sum_f W_wf, eq17 the diagonal of the Eq. 17 row it replaces (sum_j -A_ij > 0, as
+    written by :func:`_assemble_rows`): its diagonal is then that Eq. 17 diagonal [m/kg] and
+    the row is in the 1/s^2 of the other rows. Scaling a row leaves the solution unchanged;
+    only the conditioning and the weight of the row in ||b||, i.e. the tolerance, change.
+    If the Eq. 17 diagonal is not positive (no pair within the kernel's support, an empty
+    Eq. 17 row) there is nothing to scale to and the row is kept in Pa/m^2 (scale 1). A wall
+    with no fluid neighbour inside the support (sum_f W_wf = 0) has no extrapolation and keeps
+    its Eq. 17 row: its Pa/m^2 row would be all zeros."""
     for i in prange(n_rows):
         if not extrapolated[i]:
             continue
         q = start[i] + i
+        eq17 = tvals[q]  # the Eq. 17 diagonal of _assemble_rows, sum_j -A_ij [m/kg]
         end = q + 1
         weight = 0.0
         head = 0.0
@@ -145,10 +158,19 @@ def _extrapolated_wall_rows(extrapolated, kind, prescribed, start, index, x, z, 
             tcols[end] = j
             tvals[end] = -wij
             end += 1
+        if weight == 0.0:
+            continue  # no fluid inside the support: nothing written, the Eq. 17 row stays
+        scale = 1.0
+        diag = weight
+        if eq17 > 0.0:  # to the Eq. 17 row's size; the diagonal is that row's, exactly
+            scale = eq17 / weight
+            diag = eq17
+        for t in range(q + 1, end):
+            tvals[t] *= scale
         tcols[q] = i
-        tvals[q] = weight
+        tvals[q] = diag
         length[i] = end - q
-        rhs[i] = head
+        rhs[i] = head * scale
 
 
 @parallel

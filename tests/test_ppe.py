@@ -159,7 +159,8 @@ def test_extrapolated_waterline_walls_continue_a_hydrostatic_field():
     are Adami's extrapolation, sum_f W_wf (P_w - P_f) = rho g sum_f W_wf (z_f - z_w), so the
     hydrostatic field P = rho g (d - z) satisfies them exactly (to rounding) whatever the
     weights; their only columns are fluid neighbours, a prescribed fluid neighbour keeps its
-    weight on the diagonal, and every other row is the Eq. 17 row it was."""
+    weight on the diagonal, each row is scaled so that its diagonal is that of the Eq. 17 row
+    it replaces, and every other row is the Eq. 17 row it was."""
     from isph.kernels import kernel_w
 
     sc = scene_from_dict({"dr": 0.02, "depth": 0.2, "structure": "vertical", "t_end": 0.1,
@@ -199,9 +200,16 @@ def test_extrapolated_waterline_walls_continue_a_hydrostatic_field():
         nb = index[start[i]:start[i + 1]]
         nb = nb[kind[nb] == FLUID]
         w = np.array([kernel_w(np.hypot(x[i] - x[j], z[i] - z[j]), c.h) for j in nb])
-        assert vl[ip[i]] == pytest.approx(w.sum(), rel=1e-12)
+        # the row is scaled to the Eq. 17 row it replaces: its diagonal is that row's, exactly
+        eq17 = plain[2][plain[0][i]]
+        assert eq17 > 0.0 and vl[ip[i]] == eq17
+        scale = eq17 / w.sum()
         assert not np.any(prescribed[cl[ip[i] + 1:ip[i + 1]]])
-        assert rhs[i] == pytest.approx(c.rho_ref * c.gravity * (w * (z[nb] - z[i])).sum(),
+        off = dict(zip(cl[ip[i] + 1:ip[i + 1]], vl[ip[i] + 1:ip[i + 1]]))
+        for j, wj in zip(nb, w):
+            if wj > 0.0 and not prescribed[j]:
+                assert off[j] == pytest.approx(-scale * wj, rel=1e-12)
+        assert rhs[i] == pytest.approx(scale * c.rho_ref * c.gravity * (w * (z[nb] - z[i])).sum(),
                                        rel=1e-12)
     others = np.flatnonzero(~mask[:n_rows])
     a_opt = sp.csr_matrix((vl, cl, ip), shape=(n_rows, n_rows))[others]
