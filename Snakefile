@@ -21,6 +21,7 @@ include: "workflow/rules/gather.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/stability.smk"
 include: "workflow/rules/runup_convergence.smk"
+include: "workflow/rules/runup_ensemble.smk"
 include: "workflow/rules/tradeoff.smk"
 
 
@@ -37,6 +38,8 @@ localrules:
     runup_convergence,
     gather_runup_convergence,
     figure_runup_convergence,
+    runup_ensemble,
+    gather_runup_ensemble,
 
 
 rule all:

@@ -64,6 +64,21 @@ runup_convergence:
   t_end: auto
   stop: receded
 
+# Run-up ensembles (README, "Run-up ensembles"; not part of `all`: snakemake -j2
+# runup_ensemble): each member is a Table 2 case started from the lattice moved by uniform
+# noise of +-amplitude dr in x and z (scene key perturbation), seeded by its number 1 ..
+# members; results/runup_ensemble.nc holds each member's run-up and the spread. dt =
+# dt_over_dr * dr, the second series of runup_convergence. About 20 min of runs (10 on -j2).
+runup_ensemble:
+  amplitude: 0.001
+  members: 8
+  dt_over_dr: 0.05
+  t_end: auto
+  stop: receded
+  spacings:
+    - {dr: 0.02, tests: [4, 5, 9, 10, 20, 21]}
+    - {dr: 0.01, tests: [5, 21]}
+
 # Time-step study (Fig. 1): dr = 0.01 m at two fixed steps; the paper's 0.002 s diverged.
 timestep:
   a: 0.06

@@ -77,6 +77,12 @@ KEYS = {
                         "wet wall particles at the waterline (kernel sum below beta rho_ref): a "
                         "PPE row of Eq. 17 (paper) or the hydrostatic extrapolation of their "
                         "fluid neighbours (Adami et al. 2012, not the paper's)"),
+    "perturbation.amplitude": ("-", "0 <= amplitude <= 0.1", 0.0,
+                               "initial fluid positions moved by independent uniform noise of "
+                               "+-amplitude dr in x and z (a member of an ensemble, not the "
+                               "paper's); 0: the lattice"),
+    "perturbation.seed": ("-", "0 <= seed < 2**32, a whole number", 0,
+                          "seed of that noise (numpy's PCG64): the same seed, the same member"),
     "ppe.solver": ("-", " | ".join(PPE_SOLVERS), "amg",
                    "PPE solver: BiCGSTAB with an algebraic-multigrid V-cycle (amg) or a Jacobi "
                    "preconditioner (jacobi), or SuperLU (direct)"),
@@ -115,6 +121,8 @@ class Scene:
     free_surface_gradient: str = "doubled"
     density_relaxation: float = 0.0
     waterline_walls: str = "ppe"
+    perturbation: float = 0.0
+    perturbation_seed: int = 0
     ppe_solver: str = "amg"
     ppe_rtol: float = 1.0e-10
     ppe_max_iter: int = 2000
@@ -138,6 +146,8 @@ class Scene:
         out["wave"] = {"amplitude": d["amplitude"], "velocity": d["velocity"], "theory": d["theory"],
                        "tail": d["tail"],
                        "crest_x": d["crest_x"]}
+        if d["perturbation"] > 0:  # absent: the lattice (a default scene's dict is unchanged)
+            out["perturbation"] = {"amplitude": d["perturbation"], "seed": d["perturbation_seed"]}
         out["ppe"] = {"solver": d["ppe_solver"], "rtol": d["ppe_rtol"], "max_iter": d["ppe_max_iter"]}
         return out
 
@@ -278,6 +288,12 @@ def scene_from_dict(raw: dict) -> Scene:
                          KEYS["density_relaxation"][1], lo=0, hi=1)
     waterline_walls = _choice("waterline_walls", raw.get("waterline_walls", "ppe"),
                               WATERLINE_WALLS)
+    noise = _section(raw, "perturbation", ("amplitude", "seed"))
+    perturbation = _number("perturbation.amplitude", noise.get("amplitude", 0.0),
+                           KEYS["perturbation.amplitude"][1], lo=0, hi=0.1)
+    seed = noise.get("seed", 0)
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2 ** 32:
+        _fail("perturbation.seed", seed, "a whole number, 0 <= seed < 2**32")
     ppe = _section(raw, "ppe", ("solver", "rtol", "max_iter"))
     solver = _choice("ppe.solver", ppe.get("solver", "amg"), PPE_SOLVERS)
     rtol = _number("ppe.rtol", ppe.get("rtol", 1e-10), KEYS["ppe.rtol"][1], lo=0, hi=1e-3, lo_open=True)
@@ -294,7 +310,8 @@ def scene_from_dict(raw: dict) -> Scene:
                  output_interval=output_interval, beta=beta, h_over_dr=h_over_dr,
                  viscosity=viscosity, density=density, gravity=gravity,
                  free_surface_gradient=surface_gradient, density_relaxation=relaxation,
-                 waterline_walls=waterline_walls, ppe_solver=solver,
+                 waterline_walls=waterline_walls, perturbation=perturbation,
+                 perturbation_seed=seed, ppe_solver=solver,
                  ppe_rtol=rtol, ppe_max_iter=max_iter, name=name)
 
 

@@ -250,6 +250,22 @@ def fluid_lattice(scene: Scene, flume: Flume):
     return gx[keep], gz[keep]
 
 
+def perturb(lattice, scene: Scene):
+    """The fluid lattice ``(x, z)`` moved by independent uniform noise of +-perturbation dr in
+    x and in z (scene key ``perturbation``, not the paper's), drawn from numpy's PCG64 with the
+    scene's seed, so that a member is reproduced exactly. Each member of an ensemble differs
+    from the lattice by far less than the spacing; how far the members' answers spread is how
+    much of an answer is the particles' arrangement rather than the spacing (README,
+    "Run-up ensembles"). With amplitude 0 the lattice comes back untouched. The lattice keeps
+    0.4 dr from every wall, so a move of at most 0.1 sqrt(2) dr leaves every particle inside."""
+    fx, fz = lattice
+    if scene.perturbation == 0.0:
+        return fx, fz
+    rng = np.random.Generator(np.random.PCG64(scene.perturbation_seed))
+    step = scene.perturbation * scene.dr
+    return (fx + rng.uniform(-step, step, fx.size), fz + rng.uniform(-step, step, fz.size))
+
+
 def initial_surface(scene: Scene, flume: Flume, x):
     """Initial surface elevation eta(x) above still water [m] (Eq. 21 at t = 0, or Grimshaw's
     third-order surface with wave.theory: grimshaw)."""
@@ -265,7 +281,7 @@ def build_particles(scene: Scene, flume: Flume | None = None) -> tuple[Particles
     the steady profile), walls and dummies, and a hydrostatic pressure under the local surface;
     with wave.theory: grimshaw, Grimshaw's third-order u, w and pressure instead."""
     flume = flume or build_flume(scene)
-    fx, fz = fluid_lattice(scene, flume)
+    fx, fz = perturb(fluid_lattice(scene, flume), scene)
     sx, sz, layer = solid_particles(flume)
     n_f = fx.size
     order = np.argsort(layer, kind="stable")

@@ -23,9 +23,10 @@ KEYS = ["dr", "depth", "wave.amplitude", "wave.velocity", "wave.theory", "wave.t
         "wave.crest_x", "structure",
         "structure_height", "flume_length", "t_end", "dt", "cfl", "dt_max", "snapshots",
         "snapshot_interval", "output_interval", "beta", "h_over_dr", "viscosity", "density",
-        "gravity", "free_surface_gradient", "density_relaxation", "waterline_walls", "ppe.solver",
+        "gravity", "free_surface_gradient", "density_relaxation", "waterline_walls",
+        "perturbation.amplitude", "perturbation.seed", "ppe.solver",
         "ppe.rtol",
-        "ppe.max_iter", "stop", "name", "wave", "ppe"]
+        "ppe.max_iter", "stop", "name", "wave", "ppe", "perturbation"]
 TAGS = ["!!python/object:os.system {}", "!!python/object/apply:os.system ['true']",
         "!!python/name:os.system", "!!python/tuple [1, 2]", "!!binary aGVsbG8=",
         "!!set {a, b}", "!!timestamp 2001-12-14", "!!omap [{a: 1}]", "!custom 3",
@@ -101,7 +102,7 @@ def case(rng: random.Random, quick: bool = False, kind: str | None = None) -> tu
         return kind, _dump(scene)
     if kind == "yaml scalar":
         text = _dump(scene).decode()
-        key = rng.choice([k for k in KEYS if "." not in k and k not in ("wave", "ppe")])
+        key = rng.choice([k for k in KEYS if "." not in k and k not in ("wave", "ppe", "perturbation")])
         lines = [ln for ln in text.splitlines() if not ln.startswith(key + ":")]
         return kind, ("\n".join(lines) + f"\n{key}: {rng.choice(YAML_SCALARS)}\n").encode()
     if kind == "removed key":

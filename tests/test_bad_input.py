@@ -48,6 +48,12 @@ def with_(**changes):
     (with_(beta=0.5), ["'beta'", "0.8 < beta < 0.99"]),
     (with_(ppe={"solver": "cg"}), ["'ppe.solver'", "amg"]),
     (with_(waterline_walls="adami"), ["'waterline_walls'", "'adami'", "ppe, extrapolated"]),
+    (with_(perturbation={"amplitude": 0.2}), ["'perturbation.amplitude'", "0.2",
+                                              "0 <= amplitude <= 0.1"]),
+    (with_(perturbation={"amplitude": 0.01, "seed": -1}), ["'perturbation.seed'", "-1",
+                                                           "0 <= seed < 2**32"]),
+    (with_(perturbation={"amplitude": 0.01, "seed": 1.5}), ["'perturbation.seed'", "1.5"]),
+    (with_(perturbation={"size": 0.01}), ["'perturbation.size'", "unknown key"]),
 ])
 def test_bad_scene_is_refused_with_key_value_and_range(raw, words):
     with pytest.raises(SceneError) as err:

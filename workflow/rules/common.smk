@@ -22,7 +22,8 @@ def _solver_hash(skip=()):
 
 # drawing, run-up convergence and trade-off code cannot change a run: editing it redraws or
 # regathers, it does not rerun the simulations
-SOLVER = _solver_hash(skip=("plots.py", "animate.py", "convergence.py", "tradeoff.py"))
+SOLVER = _solver_hash(skip=("plots.py", "animate.py", "convergence.py", "tradeoff.py",
+                             "ensemble.py"))
 LIBRARY = _solver_hash()
 
 
@@ -183,3 +184,21 @@ def rc_courant_scene(w):
     return runup_convergence_scene(
         RC_CASES[w.test], RC_SPACINGS[w.dr], {**RC, "dt": float(w.dt)}, DEFAULTS
     )
+
+
+# Run-up ensembles (workflow/rules/runup_ensemble.smk): one run per (test, dr, seed) of
+# isph.ensemble.ensemble_members, in that order for the gather.
+from isph.ensemble import ensemble_members, ensemble_scene
+
+RE = config.get("runup_ensemble")
+RE_MEMBERS = ensemble_members(RE) if RE else []
+RE_RUNS = [f"results/runs/runup_ensemble/test{t:02d}_dr{dr:g}_seed{s}.nc" for t, dr, s in RE_MEMBERS]
+RE_CASES = {int(c["test"]): c for c in config["runup"]["cases"]}
+_re_missing = sorted({t for t, _, _ in RE_MEMBERS} - set(RE_CASES))
+if _re_missing:
+    raise ValueError(f"runup_ensemble.spacings: test(s) {_re_missing} not in runup.cases "
+                     f"(allowed: {sorted(RE_CASES)})")
+
+
+def re_scene(w):
+    return ensemble_scene(RE_CASES[int(w.test)], float(w.dr), int(w.seed), RE, DEFAULTS)

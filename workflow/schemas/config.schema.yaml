@@ -100,6 +100,47 @@ properties:
       stop:
         enum: [t_end, receded]
         description: scene key stop; receded ends a run once its run-up has peaked and drawn back
+  runup_ensemble:
+    type: object
+    additionalProperties: false
+    required: [amplitude, members, dt_over_dr, t_end, spacings]
+    description: >-
+      run-up ensembles (their own target, snakemake runup_ensemble): each member a Table 2
+      case started from the lattice moved by uniform noise of +-amplitude dr (scene key
+      perturbation), seeds 1 .. members
+    properties:
+      amplitude:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.1
+        description: the perturbation, a fraction of dr (scene key perturbation.amplitude)
+      members: {type: integer, minimum: 2, maximum: 1000}
+      dt_over_dr:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        description: dt = dt_over_dr * dr [s/m] at each spacing
+      t_end:
+        oneOf:
+          - {type: number, exclusiveMinimum: 0}
+          - {const: auto}
+      tail: {type: number, minimum: 0.001, maximum: 0.1}
+      stop: {enum: [t_end, receded]}
+      spacings:
+        type: array
+        minItems: 1
+        items:
+          type: object
+          additionalProperties: false
+          required: [dr, tests]
+          properties:
+            dr: {type: number, exclusiveMinimum: 0, maximum: 0.1}
+            tests:
+              type: array
+              minItems: 1
+              uniqueItems: true
+              items: {type: integer, minimum: 1}
+            members: {type: integer, minimum: 2, maximum: 1000}
   timestep:
     type: object
     additionalProperties: false
