@@ -40,6 +40,7 @@ localrules:
     figure_runup_convergence,
     runup_ensemble,
     gather_runup_ensemble,
+    figure_runup_ensemble,
 
 
 rule all:

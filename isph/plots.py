@@ -212,6 +212,53 @@ def runup_convergence(conv, stem, courant=None):
     _save(fig, stem)
 
 
+def runup_ensemble(ens, stem):
+    """Each member's R/d against particle spacing per case (results/runup_ensemble.nc,
+    :func:`isph.ensemble.gather_runup_ensemble`), with the ensemble mean and one standard
+    deviation either side, for the gauge and the highest particle. Not one of the paper's
+    figures (not in FIGURE_SOURCES)."""
+    n = ens.sizes["test"]
+    ncol = min(3, n)
+    nrow = -(-n // ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 3.2 * nrow), squeeze=False,
+                             layout="constrained")
+    dr = ens.dr.values
+    width = 0.06 * dr.max()
+    for k, ax in enumerate(axes.flat):
+        if k >= n:
+            ax.set_visible(False)
+            continue
+        e = ens.isel(test=k)
+        marker, color = SLOPE_STYLE.get(str(e.slope.values), ("o", "C0"))
+        for name, shift, col, mark, label in (("", -0.25, color, marker, "gauge"),
+                                              ("_particle", 0.25, "0.45", "x", "highest particle")):
+            members = e[f"runup_over_d{name}"].values  # (dr, member)
+            spread = np.linspace(-0.15, 0.15, members.shape[1]) * width
+            for j in range(dr.size):
+                ok = np.isfinite(members[j])
+                if not ok.any():
+                    continue
+                ax.plot(dr[j] + shift * width + spread[ok], members[j][ok], mark, color=col,
+                        ms=3.5, ls="none", alpha=0.7,
+                        label=f"members, {label}" if j == 0 or not np.isfinite(
+                            members[:j]).any() else None)
+            mean, sd = e[f"runup_over_d_mean{name}"].values, e[f"runup_over_d_std{name}"].values
+            ok = np.isfinite(mean)
+            ax.errorbar(dr[ok] + shift * width + 0.25 * width, mean[ok], yerr=sd[ok], fmt="_",
+                        color="k" if name == "" else "0.3", ms=10, capsize=3,
+                        label=f"mean +- sd, {label}")
+        ax.set_title(f"test {int(e.test)}: {e.slope.values}, a/d = "
+                     f"{float(e.a / e.d):.2g}", fontsize=9)
+        ax.set_xlim(dr.min() - 2 * width, dr.max() + 2 * width)
+        ax.set_xticks(np.sort(dr))
+        ax.set_xlabel("particle spacing dr [m]")
+        ax.set_ylabel("relative run-up R/d [-]")
+        ax.legend(fontsize=6, loc="best")
+    fig.suptitle(f"Run-up ensembles: starts perturbed by +-{ens.attrs['perturbation_amplitude']:g}"
+                 f" dr, {ens.sizes['member']} members")
+    _save(fig, stem)
+
+
 TRADEOFF_MARKER = {"base": "o", "dt": "s", "cfl": "^", "ppe_rtol": "D", "scheme": "P",
                    "combined": "*"}
 

@@ -7,7 +7,7 @@ import pytest
 import xarray as xr
 import yaml
 
-from isph import scene_from_dict
+from isph import plots, scene_from_dict
 from isph.ensemble import ensemble_members, ensemble_scene, gather_runup_ensemble, spread
 from isph.io import write_netcdf
 from isph.operators import FLUID
@@ -135,6 +135,9 @@ def test_gather_puts_each_member_in_place_and_checks_its_seed(tmp_path):
     assert math.isnan(float(ds.runup_over_d_mean.sel(test=5, dr=0.01)))
     errors, _ = cf_check(write_netcdf(ds, tmp_path / "ensemble.nc"), tmp_path)
     assert errors == 0
+    # the figure draws the cases that have a spacing without members
+    plots.runup_ensemble(ds, tmp_path / "figure")
+    assert (tmp_path / "figure.png").stat().st_size > 10_000 and (tmp_path / "figure.pdf").exists()
     # a file in the wrong place is refused, naming it
     swapped = [paths[1], paths[0]] + paths[2:]
     with pytest.raises(ValueError, match="m1.nc"):
@@ -155,3 +158,4 @@ def test_ensemble_target_on_a_small_config(tmp_path):
     run = xr.open_dataset(tmp_path / "results/runs/runup_ensemble/test21_dr0.04_seed2.nc")
     assert run.attrs["scene_perturbation_seed"] == 2
     assert run.attrs["scene_perturbation_amplitude"] == 0.01
+    assert (tmp_path / "results/figures/runup_ensemble.png").exists()

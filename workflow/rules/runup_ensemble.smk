@@ -7,6 +7,8 @@
 rule runup_ensemble:
     input:
         "results/runup_ensemble.nc",
+        "results/figures/runup_ensemble.png",
+        "results/figures/runup_ensemble.pdf",
 
 
 rule runup_ensemble_run:
@@ -47,3 +49,19 @@ rule gather_runup_ensemble:
         "results/logs/gather_runup_ensemble.log",
     script:
         "../scripts/gather_runup_ensemble.py"
+
+
+rule figure_runup_ensemble:
+    input:
+        "results/runup_ensemble.nc",
+    output:
+        png="results/figures/runup_ensemble.png",
+        pdf="results/figures/runup_ensemble.pdf",
+    params:
+        code=code_hash("figure_runup_ensemble.py"),
+    conda:
+        "../envs/isph.yaml"
+    log:
+        "results/logs/figures/runup_ensemble.log",
+    script:
+        "../scripts/figure_runup_ensemble.py"

@@ -1,0 +1,12 @@
+"""Draw results/figures/runup_ensemble.png and .pdf from results/runup_ensemble.nc."""
+import sys
+from pathlib import Path
+
+from isph import plots
+from isph.io import read_netcdf
+
+sm = snakemake  # noqa: F821 (injected by Snakemake)
+with open(sm.log[0], "w") as log:
+    sys.stderr = log  # a failure's traceback goes to the rule's log
+    plots.runup_ensemble(read_netcdf(sm.input[0]), Path(sm.output.png).with_suffix(""))
+    log.write(f"written to {sm.output.png}, {sm.output.pdf}\n")
