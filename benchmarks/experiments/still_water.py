@@ -52,7 +52,8 @@ PHASE: still2 | still10 (flat flume, d = 0.2 m, dr = 0.02 m, 2 or 10 s) | wave (
   ``step.SHIFT_U=1`` also corrects the velocity by the shift, u += (dr . grad) u);
   ``step.DAMP_STEPS=N`` (``step.DAMP_FACTOR=f``, 0.95): fluid velocities multiplied by f in
   the first N steps (a damped settling); ``step.NOISE=e``: fluid positions moved by uniform
-  noise of +-e dr before the first step (seed 1).
+  noise of +-e dr before the first step (seed ``step.NOISE_SEED``, 1; the package's scene key
+  ``perturbation`` does the same before the initial pressure is set).
 
 With ``structure=...`` (a slope) the displacements are also given from t = 1 s, once the
 lattice has settled against the face (issue 7's measure).
@@ -112,13 +113,35 @@ def wave(options):
     return f"crest error mean / max {e[1:].mean():.1%} / {e[1:].max():.1%}, speed {speed - 1:+.1%}"
 
 
+def runup(test, options):
+    from pathlib import Path
+
+    import yaml
+
+    from isph.study import runup_scene
+
+    config = yaml.safe_load((Path(__file__).resolve().parents[2] / "config.yaml").read_text())
+    case = next(c for c in config["runup"]["cases"] if c["test"] == test)
+    raw = runup_scene(case, config["runup"], config.get("scene_defaults"))
+    raw.update(options)
+    rec, _, _ = simulate(scene_from_dict(raw))
+    d = case["d"]
+    return (f"R/d gauge {np.nanmax(rec.runup) / d:.3f}, highest particle "
+            f"{np.nanmax(rec.runup_particle) / d:.3f}, {rec.status}")
+
+
 def main():
     set_threads(1)
     step.HYDRO_LEVEL = BASE["depth"] - 0.5 * BASE["dr"]  # the split's z_top
     phase, options = sys.argv[1], scene_keys(sys.argv[2:])
     if hasattr(step, "HYDRO"):
         step.HYDRO = int(step.HYDRO)
-    result = wave(options) if phase == "wave" else still_water(options, float(phase[5:]))
+    if phase == "wave":
+        result = wave(options)
+    elif phase.startswith("runup"):
+        result = runup(int(phase[5:]), options)
+    else:
+        result = still_water(options, float(phase[5:]))
     print(phase, " ".join(sys.argv[2:]), result)
 
 
