@@ -6,7 +6,9 @@ over 10 s"). They live in patches to isph/ at 39849d0, not in the package:
     PYTHONPATH=. python /path/to/benchmarks/experiments/still_water.py PHASE [key=value ...]
 
 PHASE: still2 | still10 (flat flume, d = 0.2 m, dr = 0.02 m, 2 or 10 s) | wave (a/d = 0.3,
-1 s). key=value pairs are scene keys, or ``step.NAME=value`` for a switch of the patch:
+1 s) | runupN (Table 2 test N with the study's settings from config.yaml; key=value pairs
+such as dr=0.01 dt=0.0005 override them; prints the gauge's and the highest particle's
+maximum R/d). key=value pairs are scene keys, or ``step.NAME=value`` for a switch of the patch:
 
 - still_water_split.patch, ``step.HYDRO``: 0 the paper's scheme; 1 P = P_h + p' with
   P_h = rho g (z_top - z), gravity out of the prediction, L P_h into the PPE source and G(P_h)
@@ -42,6 +44,10 @@ PHASE: still2 | still10 (flat flume, d = 0.2 m, dr = 0.02 m, 2 or 10 s) | wave (
   its weight on particle i times clip((F_i / rho_ref - 0.5) / 0.3, 0, 1), F_i the fluid's
   kernel sum; ``step.VFILT_LIN=1``: the filter on u minus its local linear part (the
   kernel-corrected velocity gradient), so that a linear velocity field is left alone;
+  ``step.VFILT_ORDER=2``: the filter applied as a biharmonic, u -= eps L(L(u)) with L the
+  filter's operator above (with ``VFILT_LIN`` its linear-preserving form), which damps a
+  mode of wavenumber k by about eps (k h)^4 instead of eps (k h)^2; ``step.XSPH=e``: the
+  positions move with u + e sum_j V_j (u_j - u_i) W_ij (XSPH), the velocity left alone;
   ``step.BLEND=b``: with ``free_surface_gradient: corrected``, b times the corrected gradient
   plus (1 - b) times the doubled Eq. 16 on surface particles;
   ``step.ALLCORR=1`` / ``step.BAND=1``: the corrected gradient on every fluid particle / also
