@@ -24,6 +24,15 @@ def _save(fig, stem):
     plt.close(fig)
 
 
+def _panels(n, per_row, width, height):
+    """A figure of n panels, per_row a row (the unused ones hidden by the caller), each
+    width x height inches."""
+    ncol = min(per_row, n)
+    nrow = -(-n // ncol)
+    return plt.subplots(nrow, ncol, figsize=(width * ncol, height * nrow), squeeze=False,
+                        layout="constrained")
+
+
 def fig1(timestep, stem):
     """Surface profiles against Eq. 21 for each time step, with the particles, from the
     gathered time-step file (results/timestep.nc, :func:`isph.study.gather_timestep`)."""
@@ -136,10 +145,7 @@ def runup_convergence(conv, stem, courant=None):
     n = conv.sizes["test"]
     # two panels a row, each legend beside its panel: with the dt/dr series a legend holds a
     # dozen entries, which inside the axes would hide the points
-    ncol = min(2, n)
-    nrow = -(-n // ncol)
-    fig, axes = plt.subplots(nrow, ncol, figsize=(7.6 * ncol, 3.4 * nrow), squeeze=False,
-                             layout="constrained")
+    fig, axes = _panels(n, 2, 7.6, 3.4)
     dr = conv.dr.values
     for k, ax in enumerate(axes.flat):
         if k >= n:
@@ -218,10 +224,7 @@ def runup_ensemble(ens, stem):
     deviation either side, for the gauge and the highest particle. Not one of the paper's
     figures (not in FIGURE_SOURCES)."""
     n = ens.sizes["test"]
-    ncol = min(3, n)
-    nrow = -(-n // ncol)
-    fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 3.2 * nrow), squeeze=False,
-                             layout="constrained")
+    fig, axes = _panels(n, 3, 4.2, 3.2)
     dr = ens.dr.values
     width = 0.06 * dr.max()
     for k, ax in enumerate(axes.flat):
