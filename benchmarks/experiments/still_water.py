@@ -46,7 +46,9 @@ maximum R/d). key=value pairs are scene keys, or ``step.NAME=value`` for a switc
   kernel-corrected velocity gradient), so that a linear velocity field is left alone
   (``=2``: and no filter at all where that fit is singular, |det B| <= 0.1, i.e. in water
   one or two particles thick; ``=3``: the fit by the pseudo-inverse of B, cut at a fifth of
-  its larger singular value, i.e. along a thin sheet); ``step.VFILT_ORDER=2``: the filter applied as a biharmonic, u -= eps L(L(u)) with L the
+  its larger singular value, i.e. along a thin sheet; ``=4``: as 1, but in thin water with
+  wall neighbours only the filter's part normal to the wall, the normal from the wall
+  particles' kernel gradient); ``step.VFILT_ORDER=2``: the filter applied as a biharmonic, u -= eps L(L(u)) with L the
   filter's operator above (with ``VFILT_LIN`` its linear-preserving form), which damps a
   mode of wavenumber k by about eps (k h)^4 instead of eps (k h)^2; ``step.XSPH=e``: the
   positions move with u + e sum_j V_j (u_j - u_i) W_ij (XSPH), the velocity left alone;
