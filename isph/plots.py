@@ -236,15 +236,11 @@ def runup_ensemble(ens, stem):
         for name, shift, col, mark, label in (("", -0.25, color, marker, "gauge"),
                                               ("_particle", 0.25, "0.45", "x", "highest particle")):
             members = e[f"runup_over_d{name}"].values  # (dr, member)
-            spread = np.linspace(-0.15, 0.15, members.shape[1]) * width
-            for j in range(dr.size):
-                ok = np.isfinite(members[j])
-                if not ok.any():
-                    continue
-                ax.plot(dr[j] + shift * width + spread[ok], members[j][ok], mark, color=col,
-                        ms=3.5, ls="none", alpha=0.7,
-                        label=f"members, {label}" if j == 0 or not np.isfinite(
-                            members[:j]).any() else None)
+            x = (dr[:, None] + shift * width
+                 + np.linspace(-0.15, 0.15, members.shape[1])[None, :] * width)
+            ok = np.isfinite(members)
+            ax.plot(x[ok], members[ok], mark, color=col, ms=3.5, ls="none", alpha=0.7,
+                    label=f"members, {label}")
             mean, sd = e[f"runup_over_d_mean{name}"].values, e[f"runup_over_d_std{name}"].values
             ok = np.isfinite(mean)
             ax.errorbar(dr[ok] + shift * width + 0.25 * width, mean[ok], yerr=sd[ok], fmt="_",
