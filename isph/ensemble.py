@@ -25,11 +25,12 @@ from .stability import _var as cf_variable
 from .study import _attrs, _run_provenance, runup_convergence_scene
 
 
-def ensemble_members(study: dict) -> list[tuple[int, float, int]]:
+def ensemble_members(study: dict, cases=None) -> list[tuple[int, float, int]]:
     """(test, dr, seed) of every member of the ensemble study ``study`` (config
     ``runup_ensemble``): for each entry of ``spacings`` ({dr, tests, members?}), each test at
     that dr with seeds 1 .. members (the entry's, else the study's). ValueError for a missing
-    or malformed section, naming the key."""
+    or malformed section, naming the key, and, given ``cases`` (config ``runup.cases``), for a
+    test number not among them."""
     if not study or not study.get("spacings"):
         raise ValueError("runup_ensemble: the config has no runup_ensemble section with spacings "
                          "(a list of {dr, tests, members}; see config.yaml)")
@@ -52,6 +53,12 @@ def ensemble_members(study: dict) -> list[tuple[int, float, int]]:
         out.extend((int(t), float(dr), seed) for t in tests for seed in range(1, members + 1))
     if len(set(out)) != len(out):
         raise ValueError("runup_ensemble.spacings: a test appears twice at the same dr")
+    if cases is not None:
+        known = {int(c["test"]) for c in cases}
+        missing = sorted({t for t, _, _ in out} - known)
+        if missing:
+            raise ValueError(f"runup_ensemble.spacings: test(s) {missing} not in runup.cases "
+                             f"(allowed: {sorted(known)})")
     return out
 
 
@@ -60,9 +67,8 @@ def ensemble_scene(case: dict, dr: float, seed: int, study: dict,
     """Scene of one member: the run-up convergence study's scene of ``case`` at ``dr``
     (:func:`isph.study.runup_convergence_scene`, dt = dt_over_dr dr) with the perturbation
     of amplitude ``study["amplitude"]`` and the member's ``seed``."""
-    dt = float(study["dt_over_dr"]) * dr
-    settings = {**{k: study[k] for k in ("t_end", "stop", "tail") if k in study}, "dt": dt}
-    raw = runup_convergence_scene(case, dr, settings, defaults)
+    raw = runup_convergence_scene(case, dr, {**study, "dt": float(study["dt_over_dr"]) * dr},
+                                  defaults)
     raw["perturbation"] = {"amplitude": float(study["amplitude"]), "seed": int(seed)}
     raw["name"] = f"Table 2 test {case['test']}, dr = {dr:g} m, ensemble member {seed}"
     return raw

@@ -191,13 +191,9 @@ def rc_courant_scene(w):
 from isph.ensemble import ensemble_members, ensemble_scene
 
 RE = config.get("runup_ensemble")
-RE_MEMBERS = ensemble_members(RE) if RE else []
+RE_MEMBERS = ensemble_members(RE, config["runup"]["cases"]) if RE else []
 RE_RUNS = [f"results/runs/runup_ensemble/test{t:02d}_dr{dr:g}_seed{s}.nc" for t, dr, s in RE_MEMBERS]
 RE_CASES = {int(c["test"]): c for c in config["runup"]["cases"]}
-_re_missing = sorted({t for t, _, _ in RE_MEMBERS} - set(RE_CASES))
-if _re_missing:
-    raise ValueError(f"runup_ensemble.spacings: test(s) {_re_missing} not in runup.cases "
-                     f"(allowed: {sorted(RE_CASES)})")
 
 
 def re_scene(w):
