@@ -191,6 +191,13 @@ def _number(key, value, allowed, lo=-math.inf, hi=math.inf, lo_open=False, hi_op
     return float(value)
 
 
+def _whole_number(key, value, allowed, lo, hi):
+    """An int (not a bool) within lo <= value <= hi, else SceneError with ``allowed``."""
+    if isinstance(value, bool) or not isinstance(value, int) or not lo <= value <= hi:
+        _fail(key, value, allowed)
+    return value
+
+
 def _choice(key, value, choices):
     if value not in choices:
         _fail(key, value, "one of " + ", ".join(map(str, choices)))
@@ -291,15 +298,13 @@ def scene_from_dict(raw: dict) -> Scene:
     noise = _section(raw, "perturbation", ("amplitude", "seed"))
     perturbation = _number("perturbation.amplitude", noise.get("amplitude", 0.0),
                            KEYS["perturbation.amplitude"][1], lo=0, hi=0.1)
-    seed = noise.get("seed", 0)
-    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2 ** 32:
-        _fail("perturbation.seed", seed, "a whole number, 0 <= seed < 2**32")
+    seed = _whole_number("perturbation.seed", noise.get("seed", 0),
+                         "a whole number, 0 <= seed < 2**32", 0, 2 ** 32 - 1)
     ppe = _section(raw, "ppe", ("solver", "rtol", "max_iter"))
     solver = _choice("ppe.solver", ppe.get("solver", "amg"), PPE_SOLVERS)
     rtol = _number("ppe.rtol", ppe.get("rtol", 1e-10), KEYS["ppe.rtol"][1], lo=0, hi=1e-3, lo_open=True)
-    max_iter = ppe.get("max_iter", 2000)
-    if isinstance(max_iter, bool) or not isinstance(max_iter, int) or not 1 <= max_iter <= 100000:
-        _fail("ppe.max_iter", max_iter, "a whole number, 1 <= max_iter <= 100000")
+    max_iter = _whole_number("ppe.max_iter", ppe.get("max_iter", 2000),
+                             "a whole number, 1 <= max_iter <= 100000", 1, 100000)
     name = raw.get("name", "")
     if not isinstance(name, str):
         _fail("name", name, "a text label")
