@@ -9,17 +9,15 @@ fluid particles with their distance from the face [dr] and draws the tongue.
 LIN is the patch's step.VFILT_LIN (1: linear-preserving, 2: no filter in thin water).
 """
 import sys
-from pathlib import Path
 
 import matplotlib
 import numpy as np
-import yaml
 
 from isph import scene_from_dict, step
 from isph._jit import set_threads
 from isph.operators import FLUID
 from isph.simulation import simulate
-from isph.study import runup_scene
+from still_water import table2_scene  # this folder's driver
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -32,10 +30,8 @@ def main():
     lin, out = int(sys.argv[1]), sys.argv[2]
     for key, value in {**SWITCHES, "VFILT_LIN": lin}.items():
         setattr(step, key, value)
-    config = yaml.safe_load((Path(__file__).resolve().parents[2] / "config.yaml").read_text())
-    case = next(c for c in config["runup"]["cases"] if c["test"] == 5)
-    raw = runup_scene(case, config["runup"], config["scene_defaults"])
-    raw.update({"free_surface_gradient": "corrected", "density_relaxation": 0.01})
+    case, raw = table2_scene(5, {"free_surface_gradient": "corrected",
+                                 "density_relaxation": 0.01})
     rec, _, _ = simulate(scene_from_dict(raw))
     t = np.asarray(rec.time)
     gauge, particle = np.asarray(rec.runup), np.asarray(rec.runup_particle)

@@ -123,7 +123,9 @@ def wave(options):
     return f"crest error mean / max {e[1:].mean():.1%} / {e[1:].max():.1%}, speed {speed - 1:+.1%}"
 
 
-def runup(test, options):
+def table2_scene(test, options=None):
+    """(case, raw scene) of Table 2 test ``test`` with the study's settings of config.yaml,
+    ``options`` (scene keys) on top; also used by runup_tongue.py."""
     from pathlib import Path
 
     import yaml
@@ -133,7 +135,12 @@ def runup(test, options):
     config = yaml.safe_load((Path(__file__).resolve().parents[2] / "config.yaml").read_text())
     case = next(c for c in config["runup"]["cases"] if c["test"] == test)
     raw = runup_scene(case, config["runup"], config.get("scene_defaults"))
-    raw.update(options)
+    raw.update(options or {})
+    return case, raw
+
+
+def runup(test, options):
+    case, raw = table2_scene(test, options)
     rec, _, _ = simulate(scene_from_dict(raw))
     d = case["d"]
     return (f"R/d gauge {np.nanmax(rec.runup) / d:.3f}, highest particle "
