@@ -45,6 +45,13 @@ KEYS = {
                   "the flume rule's tail: where eta has fallen to this fraction of a (see README)"),
     "wave.crest_x": ("m", "auto | 0 < crest_x < flume length", "auto",
                      "initial crest position; auto: where the tail is below 1 % of a at the end wall"),
+    "wave.paddle": ("-", "false | true", False,
+                    "the left end wall is a piston moving with the wave's velocity at its face "
+                    "(Goring 1978; not the paper's), so the flume need not hold the wave's back "
+                    "tail; needs wave.theory: first_order"),
+    "wave.paddle_tail": ("-", "0.001 <= paddle_tail <= 0.5", 0.3,
+                         "with wave.paddle: true and wave.crest_x: auto, the crest starts where "
+                         "eta has fallen to this fraction of a at the paddle"),
     "structure": ("-", " | ".join(STRUCTURES), REQUIRED,
                   "plane structure at the right end, slope vertical:horizontal; none: flat flume"),
     "structure_height": ("m", "auto | structure_height > 0", "auto",
@@ -105,6 +112,8 @@ class Scene:
     theory: str = "first_order"
     tail: float = 0.01
     crest_x: float | str = "auto"
+    paddle: bool = False
+    paddle_tail: float = 0.3
     structure_height: float | str = "auto"
     flume_length: float | str = "auto"
     cfl: float = 0.1
@@ -146,6 +155,8 @@ class Scene:
         out["wave"] = {"amplitude": d["amplitude"], "velocity": d["velocity"], "theory": d["theory"],
                        "tail": d["tail"],
                        "crest_x": d["crest_x"]}
+        if d["paddle"]:  # absent: a fixed end wall (a default scene's dict is unchanged)
+            out["wave"].update(paddle=True, paddle_tail=d["paddle_tail"])
         if d["perturbation"] > 0:  # absent: the lattice (a default scene's dict is unchanged)
             out["perturbation"] = {"amplitude": d["perturbation"], "seed": d["perturbation_seed"]}
         out["ppe"] = {"solver": d["ppe_solver"], "rtol": d["ppe_rtol"], "max_iter": d["ppe_max_iter"]}
@@ -238,7 +249,8 @@ def scene_from_dict(raw: dict) -> Scene:
 
     depth = _number("depth", raw["depth"], KEYS["depth"][1], lo=0, hi=100, lo_open=True)
     dr = _number("dr", raw["dr"], f"0 < dr <= depth/4 = {depth / 4:g}", lo=0, hi=depth / 4, lo_open=True)
-    wave = _section(raw, "wave", ("amplitude", "velocity", "theory", "tail", "crest_x"))
+    wave = _section(raw, "wave", ("amplitude", "velocity", "theory", "tail", "crest_x", "paddle",
+                                  "paddle_tail"))
     amp_max = SOLITARY_LIMIT * depth
     amplitude = _number("wave.amplitude", wave.get("amplitude", 0.0),
                         f"0 <= amplitude <= {SOLITARY_LIMIT} * depth = {amp_max:g} (solitary-wave limit)",
@@ -250,6 +262,14 @@ def scene_from_dict(raw: dict) -> Scene:
               "sets its own velocity (leave wave.velocity out)")
     crest_x = _auto_or_number("wave.crest_x", wave.get("crest_x", "auto"), "auto or crest_x > 0", 0)
     tail = _number("wave.tail", wave.get("tail", 0.01), KEYS["wave.tail"][1], lo=0.001, hi=0.1)
+    paddle = wave.get("paddle", False)
+    if not isinstance(paddle, bool):
+        _fail("wave.paddle", paddle, "true or false")
+    if paddle and theory != "first_order":
+        _fail("wave.paddle", paddle, "only with wave.theory: first_order (the paddle follows "
+              "the Eq. 21 wave)")
+    paddle_tail = _number("wave.paddle_tail", wave.get("paddle_tail", 0.3),
+                          KEYS["wave.paddle_tail"][1], lo=0.001, hi=0.5)
     structure = raw["structure"]
     if isinstance(structure, int) and not isinstance(structure, bool) and structure > 0:
         # YAML 1.1 reads an unquoted 2:1 as the base-60 integer 121; read it back as written
@@ -312,6 +332,7 @@ def scene_from_dict(raw: dict) -> Scene:
                  velocity=velocity, theory=theory, crest_x=crest_x, structure_height=structure_height,
                  flume_length=flume_length, cfl=cfl, dt_max=dt_max, snapshots=snapshots,
                  snapshot_interval=snapshot_interval, stop=stop, tail=tail,
+                 paddle=paddle, paddle_tail=paddle_tail,
                  output_interval=output_interval, beta=beta, h_over_dr=h_over_dr,
                  viscosity=viscosity, density=density, gravity=gravity,
                  free_surface_gradient=surface_gradient, density_relaxation=relaxation,
@@ -348,6 +369,7 @@ def keys_table() -> str:
     """Markdown table of every scene key with its unit, range and default."""
     rows = ["| key | unit | allowed | default | meaning |", "| --- | --- | --- | --- | --- |"]
     for key, (unit, allowed, default, desc) in KEYS.items():
-        dflt = "required" if default is REQUIRED else f"`{default}`"
+        shown = str(default).lower() if isinstance(default, bool) else default  # as in YAML
+        dflt = "required" if default is REQUIRED else f"`{shown}`"
         rows.append(f"| `{key}` | {unit} | {allowed.replace(' | ', ' or ')} | {dflt} | {desc} |")
     return "\n".join(rows)

@@ -48,9 +48,10 @@ class Flume:
         """Largest x of the solid outline [m]."""
         return float(self.vertices[:, 0].max())
 
-    def half_planes(self):
-        """(point, inward normal) of each face; the fluid side is n . (p - p0) > 0."""
-        planes = [((0.0, 0.0), (1.0, 0.0)), ((0.0, 0.0), (0.0, 1.0))]
+    def half_planes(self, left_x=0.0):
+        """(point, inward normal) of each face; the fluid side is n . (p - p0) > 0. The left
+        end wall stands at ``left_x`` [m] (a paddle's face; 0 for a fixed wall)."""
+        planes = [((left_x, 0.0), (1.0, 0.0)), ((0.0, 0.0), (0.0, 1.0))]
         if self.theta is None:
             planes.append(((self.x_toe, 0.0), (-1.0, 0.0)))
         else:
@@ -67,12 +68,14 @@ class Flume:
             dist = np.minimum(dist, nx * (x - px) + nz * (z - pz))
         return dist
 
-    def keep_inside(self, x, z, u, w, movable):
+    def keep_inside(self, x, z, u, w, movable, left_x=0.0, left_u=0.0):
         """Put ``movable`` particles that crossed a face back onto it and remove their velocity
         into the face, in place; returns how many were moved. A guard against lone particles
-        of a thin film slipping through the wall line, not part of the paper's scheme."""
+        of a thin film slipping through the wall line, not part of the paper's scheme. The
+        left end wall may be a paddle: its face at ``left_x`` [m], moving at ``left_u`` [m/s]
+        (the velocity into it is then taken relative to it)."""
         count = np.zeros(x.shape, dtype=bool)
-        for (px, pz), (nx, nz) in self.half_planes():
+        for k, ((px, pz), (nx, nz)) in enumerate(self.half_planes(left_x)):
             d = nx * (x - px) + nz * (z - pz)
             out = movable & (d < 0.0)
             if not out.any():
@@ -80,7 +83,8 @@ class Flume:
             count |= out
             x[out] -= d[out] * nx
             z[out] -= d[out] * nz
-            vn = u[out] * nx + w[out] * nz
+            face_u = left_u if k == 0 else 0.0
+            vn = (u[out] - face_u) * nx + w[out] * nz
             into = np.minimum(vn, 0.0)
             u[out] -= into * nx
             w[out] -= into * nz
@@ -151,7 +155,10 @@ def build_flume(scene: Scene) -> Flume:
     """Lay out the flume of a scene by the rule in the module docstring."""
     d, a, dr = scene.depth, scene.amplitude, scene.dr
     tail = wave_tail_length(scene) if a > 0 else 0.0
-    if scene.crest_x == "auto":
+    if scene.crest_x == "auto" and scene.paddle and a > 0:
+        # the paddle makes the wave's back: the crest starts where eta is paddle_tail a
+        crest_x = _round_up(theory.tail_length(a, d, scene.paddle_tail), dr)
+    elif scene.crest_x == "auto":
         crest_x = _round_up(tail, dr) if a > 0 else 0.0
     else:
         crest_x = float(scene.crest_x)
@@ -295,6 +302,12 @@ def build_particles(scene: Scene, flume: Flume | None = None) -> tuple[Particles
     dummy = kind == DUMMY
     _, nearest = cKDTree(np.c_[x[wall_idx], z[wall_idx]]).query(np.c_[x[dummy], z[dummy]])
     parent[dummy] = wall_idx[nearest]
+    if scene.paddle:  # a paddle's dummies mirror its own wall particles, which move with them
+        on = paddle_particles(x, z, kind)
+        pw = idx[on & (kind == WALL)]
+        pd = on & dummy
+        _, nearest = cKDTree(np.c_[x[pw], z[pw]]).query(np.c_[x[pd], z[pd]])
+        parent[pd] = pw[nearest]
 
     eta = initial_surface(scene, flume, x)
     if scene.amplitude > 0 and scene.theory == "grimshaw":
@@ -311,6 +324,48 @@ def build_particles(scene: Scene, flume: Flume | None = None) -> tuple[Particles
     p[dummy] = p[parent[dummy]]
     mass = scene.density * scene.dr ** 2
     return Particles(x=x, z=z, u=u, w=w, p=p, kind=kind, parent=parent, mass=mass), flume
+
+
+def paddle_particles(x, z, kind):
+    """The wall and dummy particles of the left end wall above the bed (x < 0, z > 0): what
+    moves when that wall is a paddle. The bed's lines under it stay."""
+    return (kind != FLUID) & (x < 0.0) & (z > 0.0)
+
+
+@dataclass
+class Paddle:
+    """A piston paddle as the left end wall (scene key ``wave.paddle``, not the paper's).
+
+    Its face starts at x = 0 and moves with the horizontal velocity the scene's initial wave
+    has at the face's position, U(t) = u(eta(x_p(t), t)), eta of Eq. 21 translating at c and
+    u the scene's profile (Eq. 22, or c eta / (d + eta) for wave.velocity: steady): the
+    paddle moves the water as the wave's missing back tail would have (Goring 1978 for the
+    steady profile), so the flume can start a short way behind the crest. At t = 0 it moves
+    exactly as the fluid next to it. Its wall and dummy particles (``mask``) move rigidly in x;
+    their velocity enters the viscous term as a wall's. Picklable (a checkpoint stores it)."""
+    mask: np.ndarray
+    x: float              # face position [m]
+    amplitude: float      # [m]
+    depth: float          # [m]
+    crest_x: float        # initial crest position [m]
+    gravity: float        # [m/s^2]
+    profile: str          # "paper" or "steady"
+
+    @classmethod
+    def of(cls, scene: Scene, flume: Flume, state: "Particles") -> "Paddle":
+        return cls(mask=paddle_particles(state.x, state.z, state.kind), x=0.0,
+                   amplitude=scene.amplitude, depth=scene.depth, crest_x=flume.crest_x,
+                   gravity=scene.gravity, profile=scene.velocity)
+
+    def velocity(self, t: float) -> float:
+        """U [m/s] at time t [s], at the face's present position."""
+        a, d, g = self.amplitude, self.depth, self.gravity
+        if a == 0.0:
+            return 0.0
+        eta = float(theory.surface(self.x, t, a, d, x0=self.crest_x, g=g))
+        if self.profile == "steady":
+            return float(theory.velocity_steady(eta, a, d, g))
+        return float(theory.velocity_long_wave(eta, d, g))
 
 
 def _grimshaw_particles(scene: Scene, flume: Flume, x, z, eta, n_f, kind, parent):

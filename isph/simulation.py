@@ -27,7 +27,7 @@ from .operators import FLUID, density_summation
 from .neighbours import neighbour_list
 from .kernels import SUPPORT
 from .parameters import Scene, scene_from_dict
-from .scenes import Particles, build_flume, build_particles
+from .scenes import Paddle, Particles, build_flume, build_particles
 from .step import Constants, Workspace, advance, reference_density
 
 
@@ -179,8 +179,12 @@ class Simulation:
     @classmethod
     def start(cls, scene: Scene) -> "Simulation":
         """The state at t = 0, with the outputs and snapshots due at t = 0 taken."""
-        state, _flume = build_particles(scene)
-        sim = cls(scene, state, Record(), Workspace())
+        state, flume = build_particles(scene)
+        work = Workspace()
+        if scene.paddle:
+            work.paddle = Paddle.of(scene, flume, state)
+            state.u[work.paddle.mask] = work.paddle.velocity(0.0)
+        sim = cls(scene, state, Record(), work)
         start, index = neighbour_list(state.x, state.z, SUPPORT * sim.c.h)
         state.rho = density_summation(state.x, state.z, start, index, sim.c.mass, sim.c.h)
         _measure(sim.rec, 0.0, state, sim.gauges, scene.gravity)
@@ -399,7 +403,7 @@ def simulate(scene: Scene, progress: Progress | None = None, checkpoint: Checkpo
     side_work = [Outputs(), Snapshots(), RunupReceded()]  # after every step, in this order
     while sim.t < scene.t_end - 1e-9 and not sim.stopped:
         dt = min(time_step(scene, sim.state), scene.t_end - sim.t)
-        report = advance(sim.state, sim.c, dt, sim.flume, sim.work)
+        report = advance(sim.state, sim.c, dt, sim.flume, sim.work, sim.t)
         sim.t += dt
         sim.n += 1
         rec.step_time.append(sim.t)

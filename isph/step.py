@@ -74,6 +74,7 @@ class Workspace:
 
     def __init__(self):
         self.ppe = None
+        self.paddle = None  # a piston paddle as the left end wall (isph.scenes.Paddle), if any
         self.clock = StageClock()
         self.n_rebuilt = 0  # steps whose u* outran the neighbour list's skin
 
@@ -104,11 +105,13 @@ class StepReport:
 
 
 def advance(state: Particles, c: Constants, dt: float, flume: Flume,
-            work: Workspace | None = None) -> StepReport:
-    """Advance ``state`` in place by one step of ``dt`` [s] in ``flume``; ``work`` carries
-    solver memory from step to step (a fresh one when None)."""
+            work: Workspace | None = None, t: float = 0.0) -> StepReport:
+    """Advance ``state`` in place by one step of ``dt`` [s] from time ``t`` [s] in ``flume``;
+    ``work`` carries solver memory, and a paddle if the scene has one, from step to step (a
+    fresh one when None)."""
     if work is None:
         work = Workspace()
+    paddle = work.paddle
     x, z, u, w = state.x, state.z, state.u, state.w
     kind, parent = state.kind, state.parent
     fluid = kind == FLUID
@@ -140,6 +143,9 @@ def advance(state: Particles, c: Constants, dt: float, flume: Flume,
         ax = az = np.zeros_like(x)
     u_star = np.where(fluid, u + ax * dt, 0.0)
     w_star = np.where(fluid, w + (az - c.gravity) * dt, 0.0)
+    if paddle is not None:  # a paddle moves over the step at its mid-step velocity
+        paddle_u = paddle.velocity(t + 0.5 * dt)
+        u_star[paddle.mask] = paddle_u
     x_star = x + u_star * dt
     z_star = z + w_star * dt
     clock.lap("prediction")
@@ -191,10 +197,16 @@ def advance(state: Particles, c: Constants, dt: float, flume: Flume,
     # 7. Positions, Eq. 13: trapezoidal in the old and new velocities.
     x_new = np.where(fluid, x + 0.5 * (u_new + u) * dt, x)
     z_new = np.where(fluid, z + 0.5 * (w_new + w) * dt, z)
+    left_x = left_u = 0.0
+    if paddle is not None:  # the paddle where the prediction put it, at its own velocity
+        x_new[paddle.mask] = x_star[paddle.mask]
+        u_new[paddle.mask] = paddle_u
+        paddle.x += paddle_u * dt
+        left_x, left_u = paddle.x, paddle_u
 
     # 7b. No penetration (a guard, not the paper's): a fluid particle that crossed a solid
     #     face is put back on it with its velocity into the face removed.
-    kept = flume.keep_inside(x_new, z_new, u_new, w_new, fluid)
+    kept = flume.keep_inside(x_new, z_new, u_new, w_new, fluid, left_x, left_u)
     clock.lap("correction")
     state.x = x_new
     state.z = z_new

@@ -20,7 +20,7 @@ BASE = {"dr": 0.04, "depth": 0.2, "wave": {"amplitude": 0.06, "velocity": "paper
         "structure": "1:1", "t_end": 0.1, "dt": 0.002, "snapshots": [0.0, 0.1],
         "output_interval": 0.02}
 KEYS = ["dr", "depth", "wave.amplitude", "wave.velocity", "wave.theory", "wave.tail",
-        "wave.crest_x", "structure",
+        "wave.crest_x", "wave.paddle", "wave.paddle_tail", "structure",
         "structure_height", "flume_length", "t_end", "dt", "cfl", "dt_max", "snapshots",
         "snapshot_interval", "output_interval", "beta", "h_over_dr", "viscosity", "density",
         "gravity", "free_surface_gradient", "density_relaxation", "waterline_walls",

@@ -54,6 +54,11 @@ def with_(**changes):
                                                            "0 <= seed < 2**32"]),
     (with_(perturbation={"amplitude": 0.01, "seed": 1.5}), ["'perturbation.seed'", "1.5"]),
     (with_(perturbation={"size": 0.01}), ["'perturbation.size'", "unknown key"]),
+    (with_(wave={"amplitude": 0.06, "paddle": "yes"}), ["'wave.paddle'", "'yes'", "true or false"]),
+    (with_(wave={"amplitude": 0.06, "paddle": True, "theory": "grimshaw"}),
+     ["'wave.paddle'", "first_order"]),
+    (with_(wave={"amplitude": 0.06, "paddle": True, "paddle_tail": 0.8}),
+     ["'wave.paddle_tail'", "0.8", "0.001 <= paddle_tail <= 0.5"]),
 ])
 def test_bad_scene_is_refused_with_key_value_and_range(raw, words):
     with pytest.raises(SceneError) as err:

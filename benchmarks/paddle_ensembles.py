@@ -1,0 +1,132 @@
+"""The paddle as a saving (issue 6, "only what a scene needs"), judged by ensembles.
+
+The study's flume holds the solitary wave's back tail down to 1 % of a between the crest and
+a fixed left wall. With ``wave.paddle: true`` the left wall is a piston that moves as that
+missing tail would move the water, and the crest starts where eta is ``paddle_tail`` of a at
+it (30 % by default): a shorter flume, the same arrival at the structure. A single run cannot
+say whether the run-up moved, because a start 20 um off the lattice moves it by 1-4 % (README,
+"Run-up ensembles"). So each Table 2 case is run as an ensemble in both flumes (members
+perturbed by 0.001 dr, seeds 1 .. members, the study's dr, dt, t_end and stop), and the
+difference of the ensemble means is given with its standard error.
+
+    python benchmarks/paddle_ensembles.py [--tests 4 5 21 1 17] [--members 6]
+        [--paddle-tail 0.3] [--jobs 2] [--rows benchmarks/paddle_ensembles.jsonl]
+        [--out benchmarks/paddle_ensembles.txt]
+
+Every run is one line of the rows file (its scene, particles, steps, both run-ups, wall time,
+the git commit); a run whose scene is already there is not run again, so the table can be
+grown case by case. Wall times are of runs side by side on a shared machine: compare the
+particle-steps.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import subprocess
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+AMPLITUDE = 0.001  # of dr, as in config runup_ensemble
+
+
+def scene(case: dict, cfg: dict, paddle_tail: float | None, seed: int) -> dict:
+    from isph.study import runup_scene
+
+    raw = runup_scene(case, dict(cfg["runup"]), cfg.get("scene_defaults"))
+    if paddle_tail is not None:
+        raw["wave"] = dict(raw["wave"], paddle=True, paddle_tail=paddle_tail)
+    raw["perturbation"] = {"amplitude": AMPLITUDE, "seed": seed}
+    return raw
+
+
+def key(raw: dict) -> str:
+    return json.dumps(raw, sort_keys=True)
+
+
+def one(raw: dict) -> dict:
+    from isph import run_scene
+
+    ds = run_scene(raw, threads=1)
+    commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"],
+                            capture_output=True, text=True).stdout.strip()
+    return {"scene": key(raw), "n_particles": int(ds.attrs["n_particles"]),
+            "n_steps": int(ds.attrs["n_steps"]), "status": ds.attrs["status"],
+            "runup": float(ds.attrs["max_runup"]),
+            "runup_particle": float(ds.attrs["max_runup_particle"]),
+            "wall_time_s": float(ds.attrs["wall_time_s"]), "git_commit": commit}
+
+
+def _ensemble(rows):
+    values = {m: np.array([r[m] for r in rows]) for m in ("runup", "runup_particle")}
+    return values, rows[0]["n_particles"], float(np.mean([r["n_steps"] for r in rows]))
+
+
+def _compare(base, pad, depth):
+    """'mean +- sd' of both and the change of the mean [%] with its standard error [%]."""
+    b, p = base / depth, pad / depth
+    sem = math.hypot(b.std(ddof=1) / math.sqrt(b.size), p.std(ddof=1) / math.sqrt(p.size))
+    change = 100 * (p.mean() / b.mean() - 1)
+    return (f"{b.mean():.3f} +- {b.std(ddof=1):.3f} | {p.mean():.3f} +- {p.std(ddof=1):.3f} | "
+            f"{change:+.1f} % +- {100 * sem / b.mean():.1f} % "
+            f"({(p.mean() - b.mean()) / sem:+.1f} se)")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--tests", nargs="*", type=int, default=[4, 5, 21, 1, 17])
+    ap.add_argument("--members", type=int, default=6)
+    ap.add_argument("--paddle-tail", type=float, default=0.3)
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--rows", default=str(ROOT / "benchmarks" / "paddle_ensembles.jsonl"))
+    ap.add_argument("--out", default=str(ROOT / "benchmarks" / "paddle_ensembles.txt"))
+    args = ap.parse_args()
+    cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
+    cases = {c["test"]: c for c in cfg["runup"]["cases"]}
+    rows_path = Path(args.rows)
+    done = {}
+    if rows_path.exists():
+        for line in rows_path.read_text().splitlines():
+            if line.strip():
+                row = json.loads(line)
+                done[row["scene"]] = row
+    plan = {(t, v, s): scene(cases[t], cfg, v, s) for t in args.tests
+            for v in (None, args.paddle_tail) for s in range(1, args.members + 1)}
+    todo = [raw for raw in plan.values() if key(raw) not in done]
+    print(f"{len(plan)} runs, {len(plan) - len(todo)} already in {rows_path.name}", flush=True)
+    with ProcessPoolExecutor(args.jobs) as pool, open(rows_path, "a") as fh:
+        for row in pool.map(one, todo):
+            done[row["scene"]] = row
+            fh.write(json.dumps(row) + "\n")
+            fh.flush()
+    lines = [f"# python benchmarks/paddle_ensembles.py --tests {' '.join(map(str, args.tests))} "
+             f"--members {args.members} --paddle-tail {args.paddle_tail} (dr, dt, t_end, stop of "
+             f"config runup; members perturbed by {AMPLITUDE} dr, seeds 1 .. {args.members}; "
+             f"rows from {', '.join(sorted({r['git_commit'] for r in done.values()}))})", "",
+             "| test | slope | a/d | d [m] | particles, fixed wall -> paddle | particle-steps | "
+             "gauge R/d, fixed wall | paddle | change of the mean | highest particle R/d, "
+             "fixed wall | paddle | change of the mean |",
+             "| ---: | --- | ---: | ---: | --- | ---: | --- | --- | --- | --- | --- | --- |"]
+    for t in args.tests:
+        c = cases[t]
+        runs = {v: [done[key(plan[(t, v, s)])] for s in range(1, args.members + 1)]
+                for v in (None, args.paddle_tail)}
+        if any(r["status"] != "completed" for rs in runs.values() for r in rs):
+            lines.append(f"| {t} | {c['slope']} | | | a run did not complete | | | | | | | |")
+            continue
+        (vb, nb, sb), (vp, n_p, sp) = _ensemble(runs[None]), _ensemble(runs[args.paddle_tail])
+        lines.append(f"| {t} | {c['slope']} | {c['a'] / c['d']:.2g} | {c['d']:g} | {nb} -> {n_p} "
+                     f"({100 * (n_p / nb - 1):+.0f} %) | {100 * (n_p * sp / (nb * sb) - 1):+.0f} % "
+                     f"| {_compare(vb['runup'], vp['runup'], c['d'])} | "
+                     f"{_compare(vb['runup_particle'], vp['runup_particle'], c['d'])} |")
+    text = "\n".join(lines) + "\n"
+    print(text)
+    Path(args.out).write_text(text)
+
+
+if __name__ == "__main__":
+    main()
