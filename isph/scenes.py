@@ -230,15 +230,16 @@ def solid_particles(flume: Flume):
     cand = np.flatnonzero(ok)
     cand = cand[np.argsort(layer[cand], kind="stable")]
     kept = []
-    tree_pts = []
+    near = 0.6 * dr
+    cells = {}  # kept points by square cell of edge `near`: only the 3 x 3 around can be closer
     for i in cand:
-        p = (x[i], z[i])
-        if tree_pts:
-            dd = np.hypot(np.asarray(tree_pts)[:, 0] - p[0], np.asarray(tree_pts)[:, 1] - p[1]).min()
-            if dd < 0.6 * dr:
-                continue
+        cx, cz = math.floor(x[i] / near), math.floor(z[i] / near)
+        close = [k for bx in (cx - 1, cx, cx + 1) for bz in (cz - 1, cz, cz + 1)
+                 for k in cells.get((bx, bz), ())]
+        if close and np.hypot(x[close] - x[i], z[close] - z[i]).min() < near:
+            continue
         kept.append(i)
-        tree_pts.append(p)
+        cells.setdefault((cx, cz), []).append(i)
     kept = np.array(kept, dtype=np.int64)
     return x[kept], z[kept], layer[kept]
 
