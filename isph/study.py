@@ -18,7 +18,9 @@ from .scenes import SLOPE_ANGLE, runup_end_time
 
 
 def runup_scene(case: dict, runup: dict, defaults: dict | None = None) -> dict:
-    """Scene of one Table 2 case (keys test, a, d, slope) with the study settings ``runup``."""
+    """Scene of one Table 2 case (keys test, a, d, slope) with the study settings ``runup``
+    (dr, dt, t_end, and optionally stop, tail and paddle_tail: with paddle_tail the left end
+    wall is a piston paddle, scene keys wave.paddle and wave.paddle_tail)."""
     tail = runup.get("tail", 0.01)
     t_end = runup["t_end"]
     if t_end == "auto":
@@ -29,6 +31,8 @@ def runup_scene(case: dict, runup: dict, defaults: dict | None = None) -> dict:
                 "t_end": float(t_end), "dt": runup["dt"]})
     if "stop" in runup:
         raw["stop"] = runup["stop"]
+    if runup.get("paddle_tail") is not None:
+        raw["wave"].update(paddle=True, paddle_tail=runup["paddle_tail"])
     return raw
 
 

@@ -127,7 +127,10 @@ def case_scene(config: dict, case: str, dr: float, setting: dict) -> dict:
     if case == PROPAGATION:
         raw = convergence_scene(dr, config["convergence"], defaults)
     else:
-        raw = runup_scene(cases[case], {**config["runup"], "dr": dr}, defaults)
+        # the fixed left wall of the run-up convergence study, this study's reference (the
+        # Table 2 study's paddle moves no run-up beyond the ensemble spread: README)
+        runup = {k: v for k, v in config["runup"].items() if k != "paddle_tail"}
+        raw = runup_scene(cases[case], {**runup, "dr": dr}, defaults)
     if "dt" in setting:
         raw["dt"] = float(setting["dt"])
     if "cfl" in setting:

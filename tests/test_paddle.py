@@ -111,3 +111,20 @@ def test_a_resumed_paddle_run_equals_the_uninterrupted_one(tmp_path):
         assert run_to_file(raw, out, threads=1, log=log, checkpoint_every=1e-9, resume=True,
                            progress=False) == "completed"
     assert_same_run(ref, out)
+
+
+def test_the_study_section_runup_paddle_tail_gives_its_scenes_a_paddle_and_the_tradeoff_none():
+    """config runup.paddle_tail puts a paddle into every Table 2 scene; the trade-off study,
+    whose reference is the run-up convergence study's fixed-wall flume, keeps the fixed wall."""
+    from isph.study import runup_scene
+    from isph.tradeoff import case_scene
+
+    case = {"test": 21, "a": 0.08, "d": 0.2, "slope": "vertical"}
+    runup = {"dr": 0.02, "dt": 0.001, "t_end": "auto", "cases": [case]}
+    assert "paddle" not in runup_scene(case, runup)["wave"]
+    wave = runup_scene(case, {**runup, "paddle_tail": 0.3})["wave"]
+    assert wave["paddle"] is True and wave["paddle_tail"] == 0.3
+    config = {"runup": {**runup, "paddle_tail": 0.3}, "tradeoff": {"tests": [21]},
+              "convergence": {"a": 0.06, "d": 0.2, "t_end": 1.0, "dt": 0.001,
+                              "spacings": [0.02]}}
+    assert "paddle" not in case_scene(config, "test21", 0.02, {})["wave"]

@@ -32,6 +32,14 @@ properties:
       stop:
         enum: [t_end, receded]
         description: scene key stop; receded ends a run once its run-up has peaked and drawn back
+      paddle_tail:
+        type: number
+        minimum: 0.001
+        maximum: 0.5
+        description: >-
+          the left end wall is a piston paddle and the crest starts where eta is this fraction
+          of a at it (scene keys wave.paddle, wave.paddle_tail); absent, a fixed wall one tail
+          behind the crest
       cases:
         type: array
         minItems: 1
