@@ -8,12 +8,16 @@ scene_defaults:
 # Run-up on steep slopes, Table 2 of the paper, all at dr = 0.02 m and dt = 0.001 s.
 # t_end: auto = until the wave has run up and back down (isph.scenes.runup_end_time); with
 # stop: receded a run ends earlier, once both run-up measures have fallen below half their peak
-# (the same maximum run-up, 6 % fewer steps; benchmarks/savings.py).
+# (the same maximum run-up, 6 % fewer steps; benchmarks/savings.py). paddle_tail: the left end
+# wall is a piston paddle (scene key wave.paddle) and the crest starts where eta is 0.3 a at
+# it, instead of a fixed wall where eta is 0.01 a: 23-28 % fewer particles, no run-up moved
+# beyond the ensemble spread (benchmarks/paddle_ensembles.py; README, "What each saving does").
 runup:
   dr: 0.02
   dt: 0.001
   t_end: auto
   stop: receded
+  paddle_tail: 0.3
   cases:
     # test, a [m], d [m], slope (vertical:horizontal), particles in the paper's run
     - {test: 1,  a: 0.04, d: 0.4, slope: "1:1",      paper_n_particles: 4619}
@@ -99,9 +103,9 @@ timestep:
 # where it costs minutes only what can move the front down in cost (larger steps, 1e-4).
 # Every scheme at every spacing: free while it is the default's scene (shared), about 9 min
 # more once it is not (most of it the three dr = 0.005 m runs).
-# A run with the scene of another study's run (the convergence runs, the Table 2 runs of
-# tests 5 and 21 at dr = 0.02 m, the run-up convergence runs) uses that file instead of a new
-# run. 109 new runs, estimated ~36 min of core time on one thread by isph.resources' cost per
+# A run with the scene of another study's run (the convergence runs, the run-up convergence
+# runs; not the Table 2 runs, whose flume has a paddle while this study keeps the fixed wall
+# of its reference) uses that file instead of a new run. 109 new runs, estimated ~36 min of core time on one thread by isph.resources' cost per
 # particle-step (about 1.5 times the measured one) and 3 s start each (28 min measured at
 # the last regeneration; isph.resources' us_per_particle_step x particle_count x raw_steps,
 # with u_max = 1 m/s for dt: cfl, over isph.tradeoff.own_runs; the shared runs, among them

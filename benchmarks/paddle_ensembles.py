@@ -1,17 +1,22 @@
 """The paddle as a saving (issue 6, "only what a scene needs"), judged by ensembles.
 
-The study's flume holds the solitary wave's back tail down to 1 % of a between the crest and
-a fixed left wall. With ``wave.paddle: true`` the left wall is a piston that moves as that
-missing tail would move the water, and the crest starts where eta is ``paddle_tail`` of a at
-it (30 % by default): a shorter flume, the same arrival at the structure. A single run cannot
-say whether the run-up moved, because a start 20 um off the lattice moves it by 1-4 % (README,
+The flume rule holds the solitary wave's back tail down to 1 % of a between the crest and a
+fixed left wall (the Table 2 study's flume until config runup.paddle_tail, which this
+measured). With ``wave.paddle: true`` the left wall is a piston that moves as that missing
+tail would move the water, and the crest starts where eta is ``paddle_tail`` of a at it (30 %
+by default): a shorter flume, the same arrival at the structure. A single run cannot say
+whether the run-up moved, because a start 20 um off the lattice moves it by 1-4 % (README,
 "Run-up ensembles"). So each Table 2 case is run as an ensemble in both flumes (members
 perturbed by 0.001 dr, seeds 1 .. members, the study's dr, dt, t_end and stop), and the
 difference of the ensemble means is given with its standard error.
 
-    python benchmarks/paddle_ensembles.py [--tests 4 5 21 1 17] [--members 6]
+    python benchmarks/paddle_ensembles.py [--tests 4 5 9 10 20 21] [--members 8]
         [--paddle-tail 0.3] [--jobs 2] [--rows benchmarks/paddle_ensembles.jsonl]
         [--out benchmarks/paddle_ensembles.txt]
+
+The committed tables: ``--tests 4 5 9 10 20 21 --members 8 --out
+benchmarks/paddle_ensembles_d0.2.txt`` (7 min on two cores) and ``--tests 1 13 16 17 --members
+6 --out benchmarks/paddle_ensembles_d0.4.txt`` (32 min).
 
 Every run is one line of the rows file (its scene, particles, steps, both run-ups, wall time,
 the git commit); a run whose scene is already there is not run again, so the table can be
@@ -37,7 +42,8 @@ AMPLITUDE = 0.001  # of dr, as in config runup_ensemble
 def scene(case: dict, cfg: dict, paddle_tail: float | None, seed: int) -> dict:
     from isph.study import runup_scene
 
-    raw = runup_scene(case, dict(cfg["runup"]), cfg.get("scene_defaults"))
+    runup = {k: v for k, v in cfg["runup"].items() if k != "paddle_tail"}  # the fixed wall
+    raw = runup_scene(case, runup, cfg.get("scene_defaults"))
     if paddle_tail is not None:
         raw["wave"] = dict(raw["wave"], paddle=True, paddle_tail=paddle_tail)
     raw["perturbation"] = {"amplitude": AMPLITUDE, "seed": seed}
@@ -66,20 +72,31 @@ def _ensemble(rows):
     return values, rows[0]["n_particles"], float(np.mean([r["n_steps"] for r in rows]))
 
 
+def _change(base, pad):
+    """Change of the ensemble mean and its standard error, both in % of the base mean."""
+    sem = math.hypot(base.std(ddof=1) / math.sqrt(base.size), pad.std(ddof=1) / math.sqrt(pad.size))
+    return 100 * (pad.mean() / base.mean() - 1), 100 * sem / base.mean()
+
+
 def _compare(base, pad, depth):
     """'mean +- sd' of both and the change of the mean [%] with its standard error [%]."""
     b, p = base / depth, pad / depth
-    sem = math.hypot(b.std(ddof=1) / math.sqrt(b.size), p.std(ddof=1) / math.sqrt(p.size))
-    change = 100 * (p.mean() / b.mean() - 1)
+    change, se = _change(b, p)
     return (f"{b.mean():.3f} +- {b.std(ddof=1):.3f} | {p.mean():.3f} +- {p.std(ddof=1):.3f} | "
-            f"{change:+.1f} % +- {100 * sem / b.mean():.1f} % "
-            f"({(p.mean() - b.mean()) / sem:+.1f} se)")
+            f"{change:+.1f} % +- {se:.1f} % ({change / se:+.1f} se)")
+
+
+def _pooled(changes):
+    """Inverse-variance mean of per-case (change, se) pairs [%], and its standard error."""
+    w = np.array([1.0 / se ** 2 for _, se in changes])
+    c = np.array([ch for ch, _ in changes])
+    return float((w * c).sum() / w.sum()), float(1.0 / math.sqrt(w.sum()))
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--tests", nargs="*", type=int, default=[4, 5, 21, 1, 17])
-    ap.add_argument("--members", type=int, default=6)
+    ap.add_argument("--tests", nargs="*", type=int, default=[4, 5, 9, 10, 20, 21])
+    ap.add_argument("--members", type=int, default=8)
     ap.add_argument("--paddle-tail", type=float, default=0.3)
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--rows", default=str(ROOT / "benchmarks" / "paddle_ensembles.jsonl"))
@@ -111,6 +128,7 @@ def main():
              "gauge R/d, fixed wall | paddle | change of the mean | highest particle R/d, "
              "fixed wall | paddle | change of the mean |",
              "| ---: | --- | ---: | ---: | --- | ---: | --- | --- | --- | --- | --- | --- |"]
+    pooled = {"runup": [], "runup_particle": []}
     for t in args.tests:
         c = cases[t]
         runs = {v: [done[key(plan[(t, v, s)])] for s in range(1, args.members + 1)]
@@ -119,10 +137,17 @@ def main():
             lines.append(f"| {t} | {c['slope']} | | | a run did not complete | | | | | | | |")
             continue
         (vb, nb, sb), (vp, n_p, sp) = _ensemble(runs[None]), _ensemble(runs[args.paddle_tail])
+        for m in pooled:
+            pooled[m].append(_change(vb[m], vp[m]))
         lines.append(f"| {t} | {c['slope']} | {c['a'] / c['d']:.2g} | {c['d']:g} | {nb} -> {n_p} "
                      f"({100 * (n_p / nb - 1):+.0f} %) | {100 * (n_p * sp / (nb * sb) - 1):+.0f} % "
                      f"| {_compare(vb['runup'], vp['runup'], c['d'])} | "
                      f"{_compare(vb['runup_particle'], vp['runup_particle'], c['d'])} |")
+    if pooled["runup"]:
+        (g, gse), (q, qse) = _pooled(pooled["runup"]), _pooled(pooled["runup_particle"])
+        lines += ["", f"All {len(pooled['runup'])} cases pooled (inverse-variance mean of the "
+                  f"changes): gauge {g:+.2f} % +- {gse:.2f} % ({g / gse:+.1f} se), highest "
+                  f"particle {q:+.2f} % +- {qse:.2f} % ({q / qse:+.1f} se)."]
     text = "\n".join(lines) + "\n"
     print(text)
     Path(args.out).write_text(text)

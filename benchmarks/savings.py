@@ -49,7 +49,9 @@ def main():
         base = None
         for name in args.variants:
             runup_keys, scene_keys = VARIANTS[name]
-            sc = runup_scene(cases[test], dict(cfg["runup"], **runup_keys),
+            # the fixed wall, of which the tail rule is a saving (the paddle: paddle_ensembles.py)
+            runup = {k: v for k, v in cfg["runup"].items() if k != "paddle_tail"}
+            sc = runup_scene(cases[test], dict(runup, **runup_keys),
                              cfg.get("scene_defaults"))
             sc.update(scene_keys)
             ds = run_scene(sc, threads=1)

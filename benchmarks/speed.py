@@ -48,7 +48,10 @@ def scene_of(case: str, dr: float, t_end: float | None) -> dict:
     else:
         test = int(case.removeprefix("test"))
         c = next(c for c in cfg["runup"]["cases"] if c["test"] == test)
-        sc = runup_scene(c, dict(cfg["runup"], dr=dr), cfg.get("scene_defaults"))
+        # the fixed-wall flume of the rows in the README (the study's paddle has 27 % fewer
+        # particles, the same cost per particle-step)
+        runup = {k: v for k, v in cfg["runup"].items() if k != "paddle_tail"}
+        sc = runup_scene(c, dict(runup, dr=dr), cfg.get("scene_defaults"))
         sc["t_end"] = t_end or 0.3
     return sc
 
