@@ -19,6 +19,11 @@ A third, ``waterline_walls = "extrapolated"``, gives the wet wall particles at t
 (intermediate kernel sum below beta rho_ref) the hydrostatic extrapolation of their fluid
 neighbours as their PPE row (Adami, Hu & Adams 2012) instead of Eq. 17; with the other two it
 holds still water in a flat flume (README, "Still water over 10 s").
+
+A scene with ``wave.paddle`` has a piston paddle as its left end wall (``work.paddle``, an
+:class:`isph.scenes.Paddle`): its wall and dummy particles move in the prediction at the
+paddle's mid-step velocity and carry that velocity, so that the viscous term sees a moving
+wall and the intermediate density of the water beside it the paddle's push.
 """
 from __future__ import annotations
 

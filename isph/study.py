@@ -58,9 +58,11 @@ def runup_convergence_cases(study: dict, cases: list) -> list[dict]:
 def runup_convergence_scene(case: dict, dr: float, study: dict,
                             defaults: dict | None = None) -> dict:
     """Scene of one Table 2 case at spacing ``dr`` for the run-up convergence study: the
-    scene of :func:`runup_scene` with the settings ``study`` (dt, t_end, stop, tail of config
-    ``runup_convergence``) and ``dr`` in place of the study's spacing."""
-    settings = {k: study[k] for k in ("dt", "t_end", "stop", "tail") if k in study}
+    scene of :func:`runup_scene` with the settings ``study`` (dt, t_end, stop, tail and
+    paddle_tail of config ``runup_convergence``; without paddle_tail the fixed wall, whatever
+    the Table 2 study's flume) and ``dr`` in place of the study's spacing."""
+    settings = {k: study[k] for k in ("dt", "t_end", "stop", "tail", "paddle_tail")
+                if k in study}
     raw = runup_scene(case, {**settings, "dr": dr}, defaults)
     raw["name"] = f"Table 2 test {case['test']}, dr = {dr:g} m (run-up convergence)"
     return raw

@@ -128,3 +128,30 @@ def test_the_study_section_runup_paddle_tail_gives_its_scenes_a_paddle_and_the_t
               "convergence": {"a": 0.06, "d": 0.2, "t_end": 1.0, "dt": 0.001,
                               "spacings": [0.02]}}
     assert "paddle" not in case_scene(config, "test21", 0.02, {})["wave"]
+
+
+def test_the_convergence_and_ensemble_sections_take_a_paddle_only_when_they_ask():
+    """runup_convergence and runup_ensemble keep the fixed wall unless their own section sets
+    paddle_tail (the committed results are of the fixed wall); the schema takes the key."""
+    import jsonschema
+    import yaml
+
+    from isph.ensemble import ensemble_scene
+    from isph.study import runup_convergence_scene
+
+    root = __import__("pathlib").Path(__file__).resolve().parents[1]
+    config = yaml.safe_load((root / "config.yaml").read_text())
+    schema = yaml.safe_load((root / "workflow/schemas/config.schema.yaml").read_text())
+    case = {"test": 21, "a": 0.08, "d": 0.2, "slope": "vertical"}
+    for name in ("runup_convergence", "runup_ensemble"):
+        study = config[name]
+        assert "paddle_tail" not in study
+        jsonschema.validate({**study, "paddle_tail": 0.3}, schema["properties"][name])
+        with pytest.raises(jsonschema.ValidationError):
+            jsonschema.validate({**study, "paddle_tail": 0.9}, schema["properties"][name])
+    rc = config["runup_convergence"]
+    assert "paddle" not in runup_convergence_scene(case, 0.02, rc)["wave"]
+    assert runup_convergence_scene(case, 0.02, {**rc, "paddle_tail": 0.3})["wave"]["paddle"]
+    ens = config["runup_ensemble"]
+    assert "paddle" not in ensemble_scene(case, 0.02, 1, ens)["wave"]
+    assert ensemble_scene(case, 0.02, 1, {**ens, "paddle_tail": 0.3})["wave"]["paddle_tail"] == 0.3

@@ -108,6 +108,11 @@ properties:
       stop:
         enum: [t_end, receded]
         description: scene key stop; receded ends a run once its run-up has peaked and drawn back
+      paddle_tail:
+        type: number
+        minimum: 0.001
+        maximum: 0.5
+        description: as runup.paddle_tail (a piston paddle); absent, the fixed wall
   runup_ensemble:
     type: object
     additionalProperties: false
@@ -134,6 +139,11 @@ properties:
           - {const: auto}
       tail: {type: number, minimum: 0.001, maximum: 0.1}
       stop: {enum: [t_end, receded]}
+      paddle_tail:
+        type: number
+        minimum: 0.001
+        maximum: 0.5
+        description: as runup.paddle_tail (a piston paddle); absent, the fixed wall
       spacings:
         type: array
         minItems: 1
