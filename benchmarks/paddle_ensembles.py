@@ -35,15 +35,16 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from isph.ensemble import spread
+
 ROOT = Path(__file__).resolve().parents[1]
 AMPLITUDE = 0.001  # of dr, as in config runup_ensemble
 
 
 def scene(case: dict, cfg: dict, paddle_tail: float | None, seed: int) -> dict:
-    from isph.study import runup_scene
+    from isph.study import fixed_wall, runup_scene
 
-    runup = {k: v for k, v in cfg["runup"].items() if k != "paddle_tail"}  # the fixed wall
-    raw = runup_scene(case, runup, cfg.get("scene_defaults"))
+    raw = runup_scene(case, fixed_wall(cfg["runup"]), cfg.get("scene_defaults"))
     if paddle_tail is not None:
         raw["wave"] = dict(raw["wave"], paddle=True, paddle_tail=paddle_tail)
     raw["perturbation"] = {"amplitude": AMPLITUDE, "seed": seed}
@@ -74,8 +75,8 @@ def _ensemble(rows):
 
 def _change(base, pad):
     """Change of the ensemble mean and its standard error, both in % of the base mean."""
-    sem = math.hypot(base.std(ddof=1) / math.sqrt(base.size), pad.std(ddof=1) / math.sqrt(pad.size))
-    return 100 * (pad.mean() / base.mean() - 1), 100 * sem / base.mean()
+    b, p = spread(base), spread(pad)
+    return 100 * (p["mean"] / b["mean"] - 1), 100 * math.hypot(b["sem"], p["sem"]) / b["mean"]
 
 
 def _compare(base, pad, depth):

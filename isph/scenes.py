@@ -75,7 +75,9 @@ class Flume:
         left end wall may be a paddle: its face at ``left_x`` [m], moving at ``left_u`` [m/s]
         (the velocity into it is then taken relative to it)."""
         count = np.zeros(x.shape, dtype=bool)
-        for k, ((px, pz), (nx, nz)) in enumerate(self.half_planes(left_x)):
+        planes = self.half_planes(left_x)
+        face_us = [left_u] + [0.0] * (len(planes) - 1)  # the left end wall comes first
+        for ((px, pz), (nx, nz)), face_u in zip(planes, face_us):
             d = nx * (x - px) + nz * (z - pz)
             out = movable & (d < 0.0)
             if not out.any():
@@ -83,7 +85,6 @@ class Flume:
             count |= out
             x[out] -= d[out] * nx
             z[out] -= d[out] * nz
-            face_u = left_u if k == 0 else 0.0
             vn = (u[out] - face_u) * nx + w[out] * nz
             into = np.minimum(vn, 0.0)
             u[out] -= into * nx

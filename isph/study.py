@@ -36,6 +36,12 @@ def runup_scene(case: dict, runup: dict, defaults: dict | None = None) -> dict:
     return raw
 
 
+def fixed_wall(runup: dict) -> dict:
+    """The study settings ``runup`` without ``paddle_tail``: the Table 2 scenes with the fixed
+    left wall of the flume rule (for studies and benchmarks measured in that flume)."""
+    return {k: v for k, v in runup.items() if k != "paddle_tail"}
+
+
 def runup_convergence_cases(study: dict, cases: list) -> list[dict]:
     """The Table 2 cases that the run-up convergence study (config ``runup_convergence``) names
     by test number in ``study["tests"]``, taken from ``cases`` (config ``runup.cases``) so

@@ -38,7 +38,8 @@ import xarray as xr
 from . import theory
 from .io import read_netcdf
 from .stability import _merge, _var as cf_variable
-from .study import _attrs, _run_provenance, convergence_scene, crest_errors, runup_scene
+from .study import (_attrs, _run_provenance, convergence_scene, crest_errors, fixed_wall,
+                    runup_scene)
 
 PROPAGATION = "propagation"
 AXES = ("dt", "cfl", "ppe_rtol", "scheme")  # what a sweep may vary, one at a time
@@ -129,8 +130,7 @@ def case_scene(config: dict, case: str, dr: float, setting: dict) -> dict:
     else:
         # the fixed left wall of the run-up convergence study, this study's reference (the
         # Table 2 study's paddle moves no run-up beyond the ensemble spread: README)
-        runup = {k: v for k, v in config["runup"].items() if k != "paddle_tail"}
-        raw = runup_scene(cases[case], {**runup, "dr": dr}, defaults)
+        raw = runup_scene(cases[case], {**fixed_wall(config["runup"]), "dr": dr}, defaults)
     if "dt" in setting:
         raw["dt"] = float(setting["dt"])
     if "cfl" in setting:

@@ -32,7 +32,7 @@ properties:
       stop:
         enum: [t_end, receded]
         description: scene key stop; receded ends a run once its run-up has peaked and drawn back
-      paddle_tail:
+      paddle_tail: &paddle_tail
         type: number
         minimum: 0.001
         maximum: 0.5
@@ -108,11 +108,7 @@ properties:
       stop:
         enum: [t_end, receded]
         description: scene key stop; receded ends a run once its run-up has peaked and drawn back
-      paddle_tail:
-        type: number
-        minimum: 0.001
-        maximum: 0.5
-        description: as runup.paddle_tail (a piston paddle); absent, the fixed wall
+      paddle_tail: *paddle_tail
   runup_ensemble:
     type: object
     additionalProperties: false
@@ -139,11 +135,7 @@ properties:
           - {const: auto}
       tail: {type: number, minimum: 0.001, maximum: 0.1}
       stop: {enum: [t_end, receded]}
-      paddle_tail:
-        type: number
-        minimum: 0.001
-        maximum: 0.5
-        description: as runup.paddle_tail (a piston paddle); absent, the fixed wall
+      paddle_tail: *paddle_tail
       spacings:
         type: array
         minItems: 1
