@@ -12,12 +12,18 @@ scene_defaults:
 # wall is a piston paddle (scene key wave.paddle) and the crest starts where eta is 0.3 a at
 # it, instead of a fixed wall where eta is 0.01 a: 23-28 % fewer particles, no run-up moved
 # beyond the ensemble spread (benchmarks/paddle_ensembles.py; README, "What each saving does").
+# ppe_rtol: each step's pressure solve stops at this relative residual (scene key ppe.rtol)
+# instead of the library's 1e-10: a fifth fewer PPE iterations, and ensembles with the same
+# starts at both tolerances move no run-up by more than 0.8 % (0.0-0.1 % on d = 0.2 m), within
+# their paired standard error; 1e-6 and 1e-4 do not hold that (benchmarks/variant_ensembles.py;
+# README, "What each saving does"). The other studies keep 1e-10.
 runup:
   dr: 0.02
   dt: 0.001
   t_end: auto
   stop: receded
   paddle_tail: 0.3
+  ppe_rtol: 1.0e-8
   cases:
     # test, a [m], d [m], slope (vertical:horizontal), particles in the paper's run
     - {test: 1,  a: 0.04, d: 0.4, slope: "1:1",      paper_n_particles: 4619}

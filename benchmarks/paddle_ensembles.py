@@ -42,9 +42,9 @@ AMPLITUDE = 0.001  # of dr, as in config runup_ensemble
 
 
 def scene(case: dict, cfg: dict, paddle_tail: float | None, seed: int) -> dict:
-    from isph.study import fixed_wall, runup_scene
+    from isph.study import runup_scene, without_table2_savings
 
-    raw = runup_scene(case, fixed_wall(cfg["runup"]), cfg.get("scene_defaults"))
+    raw = runup_scene(case, without_table2_savings(cfg["runup"]), cfg.get("scene_defaults"))
     if paddle_tail is not None:
         raw["wave"] = dict(raw["wave"], paddle=True, paddle_tail=paddle_tail)
     raw["perturbation"] = {"amplitude": AMPLITUDE, "seed": seed}

@@ -22,7 +22,7 @@ from pathlib import Path
 import yaml
 
 from isph import run_scene
-from isph.study import fixed_wall, runup_scene
+from isph.study import runup_scene, without_table2_savings
 
 ROOT = Path(__file__).resolve().parents[1]
 VARIANTS = {
@@ -50,7 +50,7 @@ def main():
         for name in args.variants:
             runup_keys, scene_keys = VARIANTS[name]
             # the fixed wall, of which the tail rule is a saving (the paddle: paddle_ensembles.py)
-            sc = runup_scene(cases[test], dict(fixed_wall(cfg["runup"]), **runup_keys),
+            sc = runup_scene(cases[test], dict(without_table2_savings(cfg["runup"]), **runup_keys),
                              cfg.get("scene_defaults"))
             sc.update(scene_keys)
             ds = run_scene(sc, threads=1)

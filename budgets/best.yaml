@@ -7,5 +7,6 @@
 runup:
   dr: 0.005
   dt: 0.001
+  ppe_rtol: 1.0e-10   # over the committed runup.ppe_rtol (the Table 2 runs)
 scene_defaults:
   ppe: {rtol: 1.0e-10}

@@ -6,5 +6,6 @@
 runup:
   dr: 0.02
   dt: 0.002
+  ppe_rtol: 1.0e-6    # over the committed runup.ppe_rtol (the Table 2 runs)
 scene_defaults:
   ppe: {rtol: 1.0e-6}

@@ -19,8 +19,9 @@ from .scenes import SLOPE_ANGLE, runup_end_time
 
 def runup_scene(case: dict, runup: dict, defaults: dict | None = None) -> dict:
     """Scene of one Table 2 case (keys test, a, d, slope) with the study settings ``runup``
-    (dr, dt, t_end, and optionally stop, tail and paddle_tail: with paddle_tail the left end
-    wall is a piston paddle, scene keys wave.paddle and wave.paddle_tail)."""
+    (dr, dt, t_end, and optionally stop, tail, paddle_tail and ppe_rtol: with paddle_tail the
+    left end wall is a piston paddle, scene keys wave.paddle and wave.paddle_tail; ppe_rtol is
+    the scene key ppe.rtol)."""
     tail = runup.get("tail", 0.01)
     t_end = runup["t_end"]
     if t_end == "auto":
@@ -33,13 +34,21 @@ def runup_scene(case: dict, runup: dict, defaults: dict | None = None) -> dict:
         raw["stop"] = runup["stop"]
     if runup.get("paddle_tail") is not None:
         raw["wave"].update(paddle=True, paddle_tail=runup["paddle_tail"])
+    if runup.get("ppe_rtol") is not None:
+        raw["ppe"] = {**(raw.get("ppe") or {}), "rtol": float(runup["ppe_rtol"])}
     return raw
 
 
-def fixed_wall(runup: dict) -> dict:
-    """The study settings ``runup`` without ``paddle_tail``: the Table 2 scenes with the fixed
-    left wall of the flume rule (for studies and benchmarks measured in that flume)."""
-    return {k: v for k, v in runup.items() if k != "paddle_tail"}
+# Settings of config runup that are savings adopted for the Table 2 study alone, each judged
+# there by ensembles: the paddle (paddle_tail) and the looser PPE tolerance (ppe_rtol).
+TABLE2_SAVINGS = ("paddle_tail", "ppe_rtol")
+
+
+def without_table2_savings(runup: dict) -> dict:
+    """The study settings ``runup`` without the savings of :data:`TABLE2_SAVINGS`: the Table 2
+    scenes in the fixed-wall flume of the flume rule, solved to the library's PPE tolerance
+    (the scenes in which the trade-off study and the benchmarks measure)."""
+    return {k: v for k, v in runup.items() if k not in TABLE2_SAVINGS}
 
 
 def runup_convergence_cases(study: dict, cases: list) -> list[dict]:

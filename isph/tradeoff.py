@@ -38,8 +38,8 @@ import xarray as xr
 from . import theory
 from .io import read_netcdf
 from .stability import _merge, _var as cf_variable
-from .study import (_attrs, _run_provenance, convergence_scene, crest_errors, fixed_wall,
-                    runup_scene)
+from .study import (_attrs, _run_provenance, convergence_scene, crest_errors, runup_scene,
+                    without_table2_savings)
 
 PROPAGATION = "propagation"
 AXES = ("dt", "cfl", "ppe_rtol", "scheme")  # what a sweep may vary, one at a time
@@ -128,9 +128,11 @@ def case_scene(config: dict, case: str, dr: float, setting: dict) -> dict:
     if case == PROPAGATION:
         raw = convergence_scene(dr, config["convergence"], defaults)
     else:
-        # the fixed left wall of the run-up convergence study, this study's reference (the
-        # Table 2 study's paddle moves no run-up beyond the ensemble spread: README)
-        raw = runup_scene(cases[case], {**fixed_wall(config["runup"]), "dr": dr}, defaults)
+        # the fixed left wall and the library's PPE tolerance of the run-up convergence study,
+        # this study's reference (the Table 2 study's savings move no run-up beyond the
+        # ensemble spread: README)
+        raw = runup_scene(cases[case], {**without_table2_savings(config["runup"]), "dr": dr},
+                          defaults)
     if "dt" in setting:
         raw["dt"] = float(setting["dt"])
     if "cfl" in setting:
@@ -577,7 +579,8 @@ def gather_tradeoff(entries, paths=None, reference=None, config_text="") -> xr.D
 def budget_setting(overlay: dict, config: dict) -> dict:
     """The trade-off setting a budget overlay stands for: dr, and the axes (dt, cfl,
     ppe_rtol) that differ from the committed config, read from ``runup`` and
-    ``scene_defaults`` of config merged with the overlay."""
+    ``scene_defaults`` of config merged with the overlay (the tolerance from
+    ``runup.ppe_rtol``, which the Table 2 scenes take over ``scene_defaults``' ppe.rtol)."""
     merged = deep_merge(config, overlay)
     defaults = merged.get("scene_defaults") or {}
     out = {"dr": float(merged["runup"]["dr"])}
@@ -585,7 +588,10 @@ def budget_setting(overlay: dict, config: dict) -> dict:
         out["cfl"] = float(defaults.get("cfl", 0.1))
     else:
         out["dt"] = float(merged["runup"]["dt"])
-    out["ppe_rtol"] = float((defaults.get("ppe") or {}).get("rtol", 1e-10))
+    rtol = merged["runup"].get("ppe_rtol")
+    if rtol is None:
+        rtol = (defaults.get("ppe") or {}).get("rtol", 1e-10)
+    out["ppe_rtol"] = float(rtol)
     return out
 
 

@@ -215,3 +215,42 @@ def test_extrapolated_waterline_walls_continue_a_hydrostatic_field():
     a_opt = sp.csr_matrix((vl, cl, ip), shape=(n_rows, n_rows))[others]
     a_ref = sp.csr_matrix((plain[2], plain[1], plain[0]), shape=(n_rows, n_rows))[others]
     assert abs(a_opt - a_ref).max() == 0.0 and np.array_equal(rhs[others], plain[3][others])
+
+
+def test_the_study_key_runup_ppe_rtol_reaches_the_solve_of_the_table2_scenes_only():
+    """config runup.ppe_rtol is the scene key ppe.rtol of every Table 2 scene: each step's
+    solve stops at that relative residual, in fewer iterations than the library's 1e-10. The
+    trade-off study and the run-up convergence study keep the library's tolerance; the schema
+    takes 0 < ppe_rtol <= 1e-3."""
+    from pathlib import Path
+
+    import jsonschema
+    import yaml
+
+    from isph import run_scene
+    from isph.study import runup_convergence_scene, runup_scene
+    from isph.tradeoff import case_scene
+
+    case = {"test": 21, "a": 0.08, "d": 0.2, "slope": "vertical"}
+    runup = {"dr": 0.04, "dt": 0.002, "t_end": 0.1, "cases": [case]}
+    assert "ppe" not in runup_scene(case, runup)
+    loose = runup_scene(case, {**runup, "ppe_rtol": 1e-6})
+    assert loose["ppe"] == {"rtol": 1e-6}
+    runs = {tol: run_scene(runup_scene(case, {**runup, "ppe_rtol": tol}), threads=1)
+            for tol in (1e-10, 1e-6)}
+    for tol, ds in runs.items():
+        assert float(ds.attrs["scene_ppe_rtol"]) == tol
+        assert float(ds.ppe_residual.max()) <= tol
+    assert float(runs[1e-6].ppe_iterations.mean()) < float(runs[1e-10].ppe_iterations.mean())
+    config = {"runup": {**runup, "ppe_rtol": 1e-6}, "tradeoff": {"tests": [21]},
+              "convergence": {"a": 0.06, "d": 0.2, "t_end": 1.0, "dt": 0.001,
+                              "spacings": [0.04]}}
+    assert "ppe" not in case_scene(config, "test21", 0.04, {})
+    assert "ppe" not in runup_convergence_scene(case, 0.04, {"dt": 0.002, "t_end": 0.1})
+    root = Path(__file__).resolve().parents[1]
+    schema = yaml.safe_load((root / "workflow/schemas/config.schema.yaml").read_text())
+    section = schema["properties"]["runup"]
+    jsonschema.validate({**runup, "ppe_rtol": 1e-6}, section)
+    for bad in (0.0, 1e-2, "1e-6"):
+        with pytest.raises(jsonschema.ValidationError):
+            jsonschema.validate({**runup, "ppe_rtol": bad}, section)

@@ -129,13 +129,14 @@ def test_cases_are_taken_from_the_runup_table_by_number():
         runup_convergence_cases({"tests": [4, 99]}, config["runup"]["cases"])
     with pytest.raises(ValueError, match="no runup_convergence section"):
         runup_convergence_cases(None, config["runup"]["cases"])
-    # the dr = 0.02 m scene is the main study's but for its name and the main study's paddle
-    # (this study keeps the fixed wall of the flume rule)
+    # the dr = 0.02 m scene is the main study's but for its name and the main study's savings
+    # (this study keeps the fixed wall of the flume rule and the library's PPE tolerance)
     scene = runup_convergence_scene(cases[0], 0.02, study, config["scene_defaults"])
     main = runup_scene(cases[0], config["runup"], config["scene_defaults"])
     assert scene.pop("name") != main.pop("name")
     assert "paddle" not in scene["wave"] and main["wave"].pop("paddle") is True
     main["wave"].pop("paddle_tail")
+    assert main.pop("ppe") == {"rtol": config["runup"]["ppe_rtol"]}  # and its PPE tolerance
     assert scene == main
     assert runup_convergence_scene(cases[0], 0.005, study)["dr"] == 0.005
 

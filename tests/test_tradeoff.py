@@ -309,6 +309,13 @@ def test_the_three_budget_overlays_validate():
               and e.scene["dt"] == setting["dt"] and "scheme" not in e.setting
               and (e.scene.get("ppe") or {}).get("rtol", 1e-10) == setting["ppe_rtol"]]
         assert ok, f"{path.name}: no trade-off run at its setting"
+        # and the Table 2 runs the budget makes are solved to the tolerance its row quotes
+        # (runup.ppe_rtol of the committed config, if the budget does not set its own)
+        from isph.study import runup_scene
+
+        table2 = runup_scene(merged["runup"]["cases"][0], merged["runup"],
+                             merged.get("scene_defaults"))
+        assert (table2.get("ppe") or {}).get("rtol", 1e-10) == setting["ppe_rtol"], path.name
 
 
 def test_reference_from_file_selects_one_series(tmp_path):

@@ -40,6 +40,14 @@ properties:
           the left end wall is a piston paddle and the crest starts where eta is this fraction
           of a at it (scene keys wave.paddle, wave.paddle_tail); absent, a fixed wall one tail
           behind the crest
+      ppe_rtol:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0e-3
+        description: >-
+          relative residual at which each step's pressure solve stops in the Table 2 scenes
+          (scene key ppe.rtol, over scene_defaults' ppe.rtol; absent, that or the library's
+          1e-10)
       cases:
         type: array
         minItems: 1

@@ -1,0 +1,210 @@
+"""A saving that changes bits, judged by ensembles: the Table 2 study's scene against the same
+scene with some keys changed (issue 6: "each measured as a saving at equal answers").
+
+A single run cannot say whether a change moved a run-up: a start 20 um off the lattice moves
+it by 1-5 % (README, "Run-up ensembles"). So each case is run as an ensemble twice, the
+study's scene (config runup, with its paddle) and the candidate (the same scene with the
+``--set`` keys), members perturbed by 0.001 dr with seeds 1 .. members, and the difference
+of the ensemble means is given with its standard error, per case and pooled.
+
+    python benchmarks/variant_ensembles.py --set ppe.rtol=1e-6 [--set KEY=VALUE ...]
+        [--base-set KEY=VALUE ...]
+        [--tests 4 5 9 10 20 21] [--members 8] [--jobs 2]
+        [--rows benchmarks/variant_ensembles.jsonl] [--reuse benchmarks/paddle_ensembles.jsonl]
+        [--out benchmarks/variant_ensembles.txt]
+
+KEY is a scene key with dots for nesting (``ppe.rtol``, ``wave.paddle_tail``), VALUE is read
+as YAML; ``--base-set`` changes the study's scene into the base (``KEY=null`` removes a key,
+so that a saving already adopted can be judged against the scene before it). Every run is
+one line of the rows file, keyed by its scene; a run whose scene is in the rows file or in a
+``--reuse`` file (by default the paddle study's rows, whose paddle members are the base
+members of the study's scene before ppe_rtol) is not run again.
+"""
+from __future__ import annotations
+
+import argparse
+import copy
+import json
+import math
+import subprocess
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from paddle_ensembles import AMPLITUDE, _change, _compare, _pooled, key
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def scene(case: dict, cfg: dict, overlays: list[dict], seed: int) -> dict:
+    """The study's scene of ``case``, perturbed with ``seed``, with each of ``overlays``
+    (dotted keys; a value None removes the key) applied in turn."""
+    from isph.study import runup_scene
+
+    raw = copy.deepcopy(runup_scene(case, cfg["runup"], cfg.get("scene_defaults")))
+    raw["perturbation"] = {"amplitude": AMPLITUDE, "seed": seed}
+    for overlay in overlays:
+        for dotted, value in overlay.items():
+            *path, last = dotted.split(".")
+            node = raw
+            for part in path:
+                node = node.setdefault(part, {})
+            if value is None:
+                node.pop(last, None)
+            else:
+                node[last] = value
+    return raw
+
+
+def _overlay(items, ap):
+    out = {}
+    for item in items:
+        k, sep, v = item.partition("=")
+        if not sep or not k:
+            ap.error(f"{item!r}: expected KEY=VALUE")
+        value = yaml.safe_load(v)
+        if isinstance(value, str):  # YAML 1.1 reads 1e-6 (no dot) as a string
+            try:
+                value = float(value)
+            except ValueError:
+                pass
+        out[k] = value
+    return out
+
+
+def one(raw: dict) -> dict:
+    from isph import run_scene
+
+    ds = run_scene(raw, threads=1)
+    commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"],
+                            capture_output=True, text=True).stdout.strip()
+    return {"scene": key(raw), "n_particles": int(ds.attrs["n_particles"]),
+            "n_steps": int(ds.attrs["n_steps"]), "status": ds.attrs["status"],
+            "runup": float(ds.attrs["max_runup"]),
+            "runup_particle": float(ds.attrs["max_runup_particle"]),
+            "ppe_iterations_mean": float(ds.ppe_iterations.mean()),
+            "wall_time_s": float(ds.attrs["wall_time_s"]), "git_commit": commit}
+
+
+def _load(paths):
+    done = {}
+    for path in paths:
+        if path.exists():
+            for line in path.read_text().splitlines():
+                if line.strip():
+                    row = json.loads(line)
+                    done[row["scene"]] = row
+    return done
+
+
+def _paired(base, cand):
+    """Mean of the members' differences (same seed, same start) in % of the base mean, and
+    its standard error: sharper than the difference of the means where the two runs of a
+    seed stay alike."""
+    diff = np.asarray(cand, float) - np.asarray(base, float)
+    m = float(np.mean(base))
+    return 100 * float(diff.mean()) / m, 100 * float(diff.std(ddof=1)) / math.sqrt(diff.size) / m
+
+
+def _mean_of(changes):
+    """Plain mean of per-case (change, se) pairs [%], and its standard error."""
+    c = np.array([ch for ch, _ in changes])
+    se = np.array([e for _, e in changes])
+    return float(c.mean()), float(math.sqrt((se ** 2).sum()) / c.size)
+
+
+def _z(change, se):
+    return f" ({change / se:+.1f} se)" if se > 0 else ""
+
+
+def _iterations(rows):
+    its = [r.get("ppe_iterations_mean") for r in rows]
+    return f"{np.mean(its):.2f}" if all(i is not None for i in its) else "n/a"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--set", dest="sets", action="append", required=True, metavar="KEY=VALUE",
+                    help="the candidate: the base with these keys")
+    ap.add_argument("--base-set", dest="base_sets", action="append", default=[],
+                    metavar="KEY=VALUE", help="keys changed in the study's scene to make the "
+                    "base (KEY=null removes KEY)")
+    ap.add_argument("--tests", nargs="*", type=int, default=[4, 5, 9, 10, 20, 21])
+    ap.add_argument("--members", type=int, default=8)
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--rows", default=str(ROOT / "benchmarks" / "variant_ensembles.jsonl"))
+    ap.add_argument("--reuse", nargs="*",
+                    default=[str(ROOT / "benchmarks" / "paddle_ensembles.jsonl")])
+    ap.add_argument("--out", default=str(ROOT / "benchmarks" / "variant_ensembles.txt"))
+    args = ap.parse_args()
+    base, overlay = _overlay(args.base_sets, ap), _overlay(args.sets, ap)
+    label = ", ".join(f"{k} = {v}" for k, v in overlay.items())
+    base_label = "study" + "".join(f", {k} = {v}" if v is not None else f" without {k}"
+                                   for k, v in base.items())
+    cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
+    cases = {c["test"]: c for c in cfg["runup"]["cases"]}
+    rows_path = Path(args.rows)
+    done = _load([Path(p) for p in args.reuse] + [rows_path])
+    variants = {"base": [base], "candidate": [base, overlay]}
+    plan = {(t, v, s): scene(cases[t], cfg, variants[v], s) for t in args.tests
+            for v in variants for s in range(1, args.members + 1)}
+    todo = [raw for raw in plan.values() if key(raw) not in done]
+    print(f"{len(plan)} runs, {len(plan) - len(todo)} already done", flush=True)
+    with ProcessPoolExecutor(args.jobs) as pool, open(rows_path, "a") as fh:
+        for row in pool.map(one, todo):
+            done[row["scene"]] = row
+            fh.write(json.dumps(row) + "\n")
+            fh.flush()
+    used = [done[key(raw)] for raw in plan.values()]
+    flags = [f"--base-set {s}" for s in args.base_sets] + [f"--set {s}" for s in args.sets]
+    if args.reuse != ap.get_default("reuse"):
+        flags.append(" ".join(["--reuse"] + [str(Path(p).relative_to(ROOT)) for p in args.reuse]))
+    lines = [f"# python benchmarks/variant_ensembles.py {' '.join(flags)} "
+             f"--tests {' '.join(map(str, args.tests))} --members {args.members} (the scenes of "
+             f"config runup; members perturbed by {AMPLITUDE} dr, seeds 1 .. {args.members}; "
+             f"rows from {', '.join(sorted({r['git_commit'] for r in used}))})", "",
+             f"| test | slope | a/d | d [m] | particles | PPE it./step, {base_label} -> {label} "
+             f"| gauge R/d, {base_label} | {label} | change of the mean | paired change | "
+             f"highest particle R/d, {base_label} | {label} | change of the mean | "
+             f"paired change |",
+             "| ---: | --- | ---: | ---: | ---: | --- | --- | --- | --- | --- | --- | --- | --- "
+             "| --- |"]
+    pooled = {"runup": [], "runup_particle": []}
+    paired = {"runup": [], "runup_particle": []}
+    for t in args.tests:
+        c = cases[t]
+        runs = {v: [done[key(plan[(t, v, s)])] for s in range(1, args.members + 1)]
+                for v in variants}
+        if any(r["status"] != "completed" for rs in runs.values() for r in rs):
+            lines.append(f"| {t} | {c['slope']} | | | a run did not complete | | | | | | | |")
+            continue
+        vals = {v: {m: np.array([r[m] for r in runs[v]]) for m in pooled} for v in variants}
+        cells = []
+        for m in pooled:
+            pooled[m].append(_change(vals["base"][m], vals["candidate"][m]))
+            paired[m].append(_paired(vals["base"][m], vals["candidate"][m]))
+            ch, se = paired[m][-1]
+            cells.append(f"{_compare(vals['base'][m], vals['candidate'][m], c['d'])} | "
+                         f"{ch:+.2f} % +- {se:.2f} %")
+        lines.append(f"| {t} | {c['slope']} | {c['a'] / c['d']:.2g} | {c['d']:g} | "
+                     f"{runs['base'][0]['n_particles']} | {_iterations(runs['base'])} -> "
+                     f"{_iterations(runs['candidate'])} | {' | '.join(cells)} |")
+    if pooled["runup"]:
+        (g, gse), (q, qse) = _pooled(pooled["runup"]), _pooled(pooled["runup_particle"])
+        lines += ["", f"All {len(pooled['runup'])} cases pooled (inverse-variance mean of the "
+                  f"changes): gauge {g:+.2f} % +- {gse:.2f} % ({g / gse:+.1f} se), highest "
+                  f"particle {q:+.2f} % +- {qse:.2f} % ({q / qse:+.1f} se)."]
+        (g, gse), (q, qse) = _mean_of(paired["runup"]), _mean_of(paired["runup_particle"])
+        lines += [f"Paired by seed, the plain mean over the cases (a case whose two runs of a "
+                  f"seed agree has a standard error near 0, which an inverse-variance mean "
+                  f"cannot take): gauge {g:+.2f} % +- {gse:.2f} %{_z(g, gse)}, "
+                  f"highest particle {q:+.2f} % +- {qse:.2f} %{_z(q, qse)}."]
+    text = "\n".join(lines) + "\n"
+    Path(args.out).write_text(text)
+    print(text)
+
+
+if __name__ == "__main__":
+    main()
