@@ -56,6 +56,8 @@ def key(raw: dict) -> str:
 
 
 def one(raw: dict) -> dict:
+    """Run one member on one thread: its row (scene, particles, steps, status, both run-ups,
+    mean PPE iterations a step, wall time, git commit)."""
     from isph import run_scene
 
     ds = run_scene(raw, threads=1)
@@ -65,7 +67,20 @@ def one(raw: dict) -> dict:
             "n_steps": int(ds.attrs["n_steps"]), "status": ds.attrs["status"],
             "runup": float(ds.attrs["max_runup"]),
             "runup_particle": float(ds.attrs["max_runup_particle"]),
+            "ppe_iterations_mean": float(ds.ppe_iterations.mean()),
             "wall_time_s": float(ds.attrs["wall_time_s"]), "git_commit": commit}
+
+
+def run_missing(scenes, done: dict, rows_path: Path, jobs: int) -> None:
+    """Run every scene of ``scenes`` whose key is not in ``done`` (``jobs`` at a time), adding
+    each row to ``done`` and appending it to ``rows_path`` as soon as it is there."""
+    todo = [raw for raw in scenes if key(raw) not in done]
+    print(f"{len(scenes)} runs, {len(scenes) - len(todo)} already done", flush=True)
+    with ProcessPoolExecutor(jobs) as pool, open(rows_path, "a") as fh:
+        for row in pool.map(one, todo):
+            done[row["scene"]] = row
+            fh.write(json.dumps(row) + "\n")
+            fh.flush()
 
 
 def _ensemble(rows):
@@ -114,13 +129,7 @@ def main():
                 done[row["scene"]] = row
     plan = {(t, v, s): scene(cases[t], cfg, v, s) for t in args.tests
             for v in (None, args.paddle_tail) for s in range(1, args.members + 1)}
-    todo = [raw for raw in plan.values() if key(raw) not in done]
-    print(f"{len(plan)} runs, {len(plan) - len(todo)} already in {rows_path.name}", flush=True)
-    with ProcessPoolExecutor(args.jobs) as pool, open(rows_path, "a") as fh:
-        for row in pool.map(one, todo):
-            done[row["scene"]] = row
-            fh.write(json.dumps(row) + "\n")
-            fh.flush()
+    run_missing(list(plan.values()), done, rows_path, args.jobs)
     lines = [f"# python benchmarks/paddle_ensembles.py --tests {' '.join(map(str, args.tests))} "
              f"--members {args.members} --paddle-tail {args.paddle_tail} (dr, dt, t_end, stop of "
              f"config runup; members perturbed by {AMPLITUDE} dr, seeds 1 .. {args.members}; "

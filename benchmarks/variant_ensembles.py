@@ -26,14 +26,12 @@ import argparse
 import copy
 import json
 import math
-import subprocess
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
 import yaml
 
-from paddle_ensembles import AMPLITUDE, _change, _compare, _pooled, key
+from paddle_ensembles import AMPLITUDE, _change, _compare, _pooled, key, run_missing
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -72,20 +70,6 @@ def _overlay(items, ap):
                 pass
         out[k] = value
     return out
-
-
-def one(raw: dict) -> dict:
-    from isph import run_scene
-
-    ds = run_scene(raw, threads=1)
-    commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"],
-                            capture_output=True, text=True).stdout.strip()
-    return {"scene": key(raw), "n_particles": int(ds.attrs["n_particles"]),
-            "n_steps": int(ds.attrs["n_steps"]), "status": ds.attrs["status"],
-            "runup": float(ds.attrs["max_runup"]),
-            "runup_particle": float(ds.attrs["max_runup_particle"]),
-            "ppe_iterations_mean": float(ds.ppe_iterations.mean()),
-            "wall_time_s": float(ds.attrs["wall_time_s"]), "git_commit": commit}
 
 
 def _load(paths):
@@ -150,13 +134,7 @@ def main():
     variants = {"base": [base], "candidate": [base, overlay]}
     plan = {(t, v, s): scene(cases[t], cfg, variants[v], s) for t in args.tests
             for v in variants for s in range(1, args.members + 1)}
-    todo = [raw for raw in plan.values() if key(raw) not in done]
-    print(f"{len(plan)} runs, {len(plan) - len(todo)} already done", flush=True)
-    with ProcessPoolExecutor(args.jobs) as pool, open(rows_path, "a") as fh:
-        for row in pool.map(one, todo):
-            done[row["scene"]] = row
-            fh.write(json.dumps(row) + "\n")
-            fh.flush()
+    run_missing(list(plan.values()), done, rows_path, args.jobs)
     used = [done[key(raw)] for raw in plan.values()]
     flags = [f"--base-set {s}" for s in args.base_sets] + [f"--set {s}" for s in args.sets]
     if args.reuse != ap.get_default("reuse"):
