@@ -109,6 +109,14 @@ def _pooled(changes):
     return float((w * c).sum() / w.sum()), float(1.0 / math.sqrt(w.sum()))
 
 
+def pooled_line(pooled: dict) -> str:
+    """The sentence of the inverse-variance pooled changes of both run-up measures."""
+    (g, gse), (q, qse) = _pooled(pooled["runup"]), _pooled(pooled["runup_particle"])
+    return (f"All {len(pooled['runup'])} cases pooled (inverse-variance mean of the changes): "
+            f"gauge {g:+.2f} % +- {gse:.2f} % ({g / gse:+.1f} se), highest particle "
+            f"{q:+.2f} % +- {qse:.2f} % ({q / qse:+.1f} se).")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--tests", nargs="*", type=int, default=[4, 5, 9, 10, 20, 21])
@@ -154,10 +162,7 @@ def main():
                      f"| {_compare(vb['runup'], vp['runup'], c['d'])} | "
                      f"{_compare(vb['runup_particle'], vp['runup_particle'], c['d'])} |")
     if pooled["runup"]:
-        (g, gse), (q, qse) = _pooled(pooled["runup"]), _pooled(pooled["runup_particle"])
-        lines += ["", f"All {len(pooled['runup'])} cases pooled (inverse-variance mean of the "
-                  f"changes): gauge {g:+.2f} % +- {gse:.2f} % ({g / gse:+.1f} se), highest "
-                  f"particle {q:+.2f} % +- {qse:.2f} % ({q / qse:+.1f} se)."]
+        lines += ["", pooled_line(pooled)]
     text = "\n".join(lines) + "\n"
     print(text)
     Path(args.out).write_text(text)

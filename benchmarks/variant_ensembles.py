@@ -31,7 +31,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from paddle_ensembles import AMPLITUDE, _change, _compare, _pooled, key, run_missing
+from paddle_ensembles import AMPLITUDE, _change, _compare, key, pooled_line, run_missing
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -170,10 +170,7 @@ def main():
                      f"{runs['base'][0]['n_particles']} | {_iterations(runs['base'])} -> "
                      f"{_iterations(runs['candidate'])} | {' | '.join(cells)} |")
     if pooled["runup"]:
-        (g, gse), (q, qse) = _pooled(pooled["runup"]), _pooled(pooled["runup_particle"])
-        lines += ["", f"All {len(pooled['runup'])} cases pooled (inverse-variance mean of the "
-                  f"changes): gauge {g:+.2f} % +- {gse:.2f} % ({g / gse:+.1f} se), highest "
-                  f"particle {q:+.2f} % +- {qse:.2f} % ({q / qse:+.1f} se)."]
+        lines += ["", pooled_line(pooled)]
         (g, gse), (q, qse) = _mean_of(paired["runup"]), _mean_of(paired["runup_particle"])
         lines += [f"Paired by seed, the plain mean over the cases (a case whose two runs of a "
                   f"seed agree has a standard error near 0, which an inverse-variance mean "
