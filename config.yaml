@@ -14,7 +14,7 @@ scene_defaults:
 # beyond the ensemble spread (benchmarks/paddle_ensembles.py; README, "What each saving does").
 # ppe_rtol: each step's pressure solve stops at this relative residual (scene key ppe.rtol)
 # instead of the library's 1e-10: a fifth fewer PPE iterations; ensembles with the same starts
-# at both tolerances move the run-ups by 0.0-0.1 % on d = 0.2 m and -0.2 % to +1.5 % on 0.4 m,
+# at both tolerances move the run-ups by 0.0-0.1 % on d = 0.2 m and -2.1 % to +1.9 % on 0.4 m,
 # none beyond 1.8 paired standard errors; 1e-6 and 1e-4 do not hold that
 # (benchmarks/variant_ensembles.py; README, "What each saving does"). Other studies keep 1e-10.
 runup:
