@@ -71,6 +71,18 @@ def one(raw: dict) -> dict:
             "wall_time_s": float(ds.attrs["wall_time_s"]), "git_commit": commit}
 
 
+def load_rows(paths) -> dict:
+    """The rows of the files ``paths`` that exist, by scene key (a later file's row wins)."""
+    done = {}
+    for path in paths:
+        if path.exists():
+            for line in path.read_text().splitlines():
+                if line.strip():
+                    row = json.loads(line)
+                    done[row["scene"]] = row
+    return done
+
+
 def run_missing(scenes, done: dict, rows_path: Path, jobs: int) -> None:
     """Run every scene of ``scenes`` whose key is not in ``done`` (``jobs`` at a time), adding
     each row to ``done`` and appending it to ``rows_path`` as soon as it is there."""
@@ -129,12 +141,7 @@ def main():
     cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
     cases = {c["test"]: c for c in cfg["runup"]["cases"]}
     rows_path = Path(args.rows)
-    done = {}
-    if rows_path.exists():
-        for line in rows_path.read_text().splitlines():
-            if line.strip():
-                row = json.loads(line)
-                done[row["scene"]] = row
+    done = load_rows([rows_path])
     plan = {(t, v, s): scene(cases[t], cfg, v, s) for t in args.tests
             for v in (None, args.paddle_tail) for s in range(1, args.members + 1)}
     run_missing(list(plan.values()), done, rows_path, args.jobs)

@@ -24,14 +24,14 @@ from __future__ import annotations
 
 import argparse
 import copy
-import json
 import math
 from pathlib import Path
 
 import numpy as np
 import yaml
 
-from paddle_ensembles import AMPLITUDE, _change, _compare, key, pooled_line, run_missing
+from paddle_ensembles import (AMPLITUDE, _change, _compare, key, load_rows, pooled_line,
+                              run_missing)
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -70,17 +70,6 @@ def _overlay(items, ap):
                 pass
         out[k] = value
     return out
-
-
-def _load(paths):
-    done = {}
-    for path in paths:
-        if path.exists():
-            for line in path.read_text().splitlines():
-                if line.strip():
-                    row = json.loads(line)
-                    done[row["scene"]] = row
-    return done
 
 
 def _paired(base, cand):
@@ -130,7 +119,7 @@ def main():
     cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
     cases = {c["test"]: c for c in cfg["runup"]["cases"]}
     rows_path = Path(args.rows)
-    done = _load([Path(p) for p in args.reuse] + [rows_path])
+    done = load_rows([Path(p) for p in args.reuse] + [rows_path])
     variants = {"base": [base], "candidate": [base, overlay]}
     plan = {(t, v, s): scene(cases[t], cfg, variants[v], s) for t in args.tests
             for v in variants for s in range(1, args.members + 1)}
