@@ -50,7 +50,8 @@ def main():
         for name in args.variants:
             runup_keys, scene_keys = VARIANTS[name]
             # the fixed wall, of which the tail rule is a saving (the paddle: paddle_ensembles.py)
-            sc = runup_scene(cases[test], dict(without_table2_savings(cfg["runup"]), **runup_keys),
+            sc = runup_scene(cases[test],
+                             dict(without_table2_savings(cfg["runup"]), **runup_keys),
                              cfg.get("scene_defaults"))
             sc.update(scene_keys)
             ds = run_scene(sc, threads=1)

@@ -50,7 +50,8 @@ def scene_of(case: str, dr: float, t_end: float | None) -> dict:
         c = next(c for c in cfg["runup"]["cases"] if c["test"] == test)
         # the fixed-wall flume of the rows in the README (the study's paddle has 27 % fewer
         # particles, the same cost per particle-step)
-        sc = runup_scene(c, dict(without_table2_savings(cfg["runup"]), dr=dr), cfg.get("scene_defaults"))
+        sc = runup_scene(c, dict(without_table2_savings(cfg["runup"]), dr=dr),
+                         cfg.get("scene_defaults"))
         sc["t_end"] = t_end or 0.3
     return sc
 

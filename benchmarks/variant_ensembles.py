@@ -17,8 +17,8 @@ KEY is a scene key with dots for nesting (``ppe.rtol``, ``wave.paddle_tail``), V
 as YAML; ``--base-set`` changes the study's scene into the base (``KEY=null`` removes a key,
 so that a saving already adopted can be judged against the scene before it). Every run is
 one line of the rows file, keyed by its scene; a run whose scene is in the rows file or in a
-``--reuse`` file (by default the paddle study's rows, whose paddle members are the base
-members of the study's scene before ppe_rtol) is not run again.
+``--reuse`` file is not run again (by default the paddle study's rows: its paddle members are
+the base members of ``--base-set ppe=null``, the study's scene before runup.ppe_rtol).
 """
 from __future__ import annotations
 
