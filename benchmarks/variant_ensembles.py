@@ -8,14 +8,17 @@ study's scene (config runup, with its paddle) and the candidate (the same scene 
 of the ensemble means is given with its standard error, per case and pooled.
 
     python benchmarks/variant_ensembles.py --set ppe.rtol=1e-6 [--set KEY=VALUE ...]
-        [--base-set KEY=VALUE ...]
+        [--base-set KEY=VALUE ...] [--study-set KEY=VALUE ...]
         [--tests 4 5 9 10 20 21] [--members 8] [--jobs 2]
         [--rows benchmarks/variant_ensembles.jsonl] [--reuse benchmarks/paddle_ensembles.jsonl]
         [--out benchmarks/variant_ensembles.txt]
 
 KEY is a scene key with dots for nesting (``ppe.rtol``, ``wave.paddle_tail``), VALUE is read
 as YAML; ``--base-set`` changes the study's scene into the base (``KEY=null`` removes a key,
-so that a saving already adopted can be judged against the scene before it). Every run is
+so that a saving already adopted can be judged against the scene before it). ``--study-set``
+changes the candidate's study settings (config runup) instead, before its scene is made, so
+that what they derive moves with them (``tail=0.02``: the crest, the toe and t_end: auto; the
+two flumes then differ, and only the change of the means compares them). Every run is
 one line of the rows file, keyed by its scene; a run whose scene is in the rows file or in a
 ``--reuse`` file is not run again (by default the paddle study's rows: its paddle members are
 the base members of ``--base-set ppe=null``, the study's scene before runup.ppe_rtol).
@@ -99,11 +102,15 @@ def _iterations(rows):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--set", dest="sets", action="append", required=True, metavar="KEY=VALUE",
+    ap.add_argument("--set", dest="sets", action="append", metavar="KEY=VALUE",
                     help="the candidate: the base with these keys")
     ap.add_argument("--base-set", dest="base_sets", action="append", default=[],
                     metavar="KEY=VALUE", help="keys changed in the study's scene to make the "
                     "base (KEY=null removes KEY)")
+    ap.add_argument("--study-set", dest="study_sets", action="append", default=[],
+                    metavar="KEY=VALUE", help="the candidate's study settings (config runup) "
+                    "changed, before its scene is made: tail=0.03 moves the crest and the toe "
+                    "and shortens t_end: auto with them")
     ap.add_argument("--tests", nargs="*", type=int, default=[4, 5, 9, 10, 20, 21])
     ap.add_argument("--members", type=int, default=8)
     ap.add_argument("--jobs", type=int, default=2)
@@ -112,8 +119,12 @@ def main():
                     default=[str(ROOT / "benchmarks" / "paddle_ensembles.jsonl")])
     ap.add_argument("--out", default=str(ROOT / "benchmarks" / "variant_ensembles.txt"))
     args = ap.parse_args()
-    base, overlay = _overlay(args.base_sets, ap), _overlay(args.sets, ap)
-    label = ", ".join(f"{k} = {v}" for k, v in overlay.items())
+    base, overlay = _overlay(args.base_sets, ap), _overlay(args.sets or [], ap)
+    study = _overlay(args.study_sets, ap)
+    if not overlay and not study:
+        ap.error("give the candidate: --set KEY=VALUE or --study-set KEY=VALUE")
+    label = ", ".join([f"runup.{k} = {v}" for k, v in study.items()]
+                      + [f"{k} = {v}" for k, v in overlay.items()])
     base_label = "study" + "".join(f", {k} = {v}" if v is not None else f" without {k}"
                                    for k, v in base.items())
     cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
@@ -121,11 +132,13 @@ def main():
     rows_path = Path(args.rows)
     done = load_rows([Path(p) for p in args.reuse] + [rows_path])
     variants = {"base": [base], "candidate": [base, overlay]}
-    plan = {(t, v, s): scene(cases[t], cfg, variants[v], s) for t in args.tests
+    cfgs = {"base": cfg, "candidate": {**cfg, "runup": {**cfg["runup"], **study}}}
+    plan = {(t, v, s): scene(cases[t], cfgs[v], variants[v], s) for t in args.tests
             for v in variants for s in range(1, args.members + 1)}
     run_missing(list(plan.values()), done, rows_path, args.jobs)
     used = [done[key(raw)] for raw in plan.values()]
-    flags = [f"--base-set {s}" for s in args.base_sets] + [f"--set {s}" for s in args.sets]
+    flags = ([f"--base-set {s}" for s in args.base_sets] + [f"--study-set {s}" for s in args.study_sets]
+             + [f"--set {s}" for s in args.sets or []])
     if args.reuse != ap.get_default("reuse"):
         flags.append(" ".join(["--reuse"] + [str(Path(p).relative_to(ROOT)) for p in args.reuse]))
     lines = [f"# python benchmarks/variant_ensembles.py {' '.join(flags)} "
