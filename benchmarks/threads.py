@@ -124,7 +124,7 @@ def regions_per_step(steps=20):
 
     from isph import scene_from_dict
     from isph._jit import set_threads
-    from isph.ppe import PARALLEL_ROWS
+    from isph.ppe import DOT_PARALLEL_ROWS, PARALLEL_ROWS
     from isph.simulation import Simulation
     from isph.step import advance
     from isph.study import convergence_scene
@@ -142,9 +142,10 @@ def regions_per_step(steps=20):
     for lev in range(h.n_levels - 1):
         vcycle += par[lev] + par[lev + 1]   # residual, restriction
         vcycle += par[lev] + par[lev]       # prolongation, the sweep after it
-    per_iteration = 2 * vcycle + 2 * par[0] + 6 * par[0]  # two cycles, two products, six dots
+    dots = sizes[0] > DOT_PARALLEL_ROWS
+    per_iteration = 2 * vcycle + 2 * par[0] + 6 * dots  # two cycles, two products, six dots
     # and once a solve: ||b||, the first residual and its norm, the true residual and its norm
-    solve = float(np.mean(its)) * per_iteration + 5 * par[0]
+    solve = float(np.mean(its)) * per_iteration + 2 * par[0] + 3 * dots
     return solve, sum(OTHER_REGIONS.values()), float(np.mean(its)), sizes
 
 

@@ -220,6 +220,11 @@ def assemble(kind, parent, prescribed, start, index, coeff, rho0, rho_star, dt, 
 # virtual machine (benchmarks/threads_latency.txt), as much as the work of a level of about
 # 10,000 rows: at dr = 0.005 m only level 0 (36,000 rows) is split, not level 1 (8,800).
 PARALLEL_ROWS = 16384
+# A dot product is one multiply-add a row, twenty times less work than a matrix product: on
+# one thread 25 us at 38,000 rows, on two 98 us, the wake-up included. It pays to split only
+# where half its work outweighs that wake-up, from about 250,000 rows (the six a BiCGSTAB
+# iteration takes were a third of the solve's parallel regions).
+DOT_PARALLEL_ROWS = 262144
 
 
 @serial
@@ -307,7 +312,7 @@ def _dot(a, b, part, par):
     """a . b, summed in fixed blocks (the same bits on any thread count); ``part`` is room
     for the block sums (at least len(a) / _BLOCK, rounded up)."""
     part = part[:(a.shape[0] + _BLOCK - 1) // _BLOCK]
-    if par and a.shape[0] > PARALLEL_ROWS:
+    if par and a.shape[0] > DOT_PARALLEL_ROWS:
         _block_sums_p(a, b, part)
     else:
         _block_sums_s(a, b, part)
@@ -331,6 +336,20 @@ def _inverse_diagonal(indptr, cols, vals):
         for k in range(indptr[i], indptr[i + 1]):
             if cols[k] == i:
                 out[i] = 1.0 / vals[k] if vals[k] != 0.0 else 0.0
+    return out
+
+
+@serial
+def _inverse_leading_diagonal(indptr, vals):
+    """The inverse diagonal of a matrix whose rows each start with their diagonal entry, as
+    :func:`assemble` writes them: the same values as :func:`_inverse_diagonal` without its
+    search along each row."""
+    n = indptr.shape[0] - 1
+    out = np.zeros(n)
+    for i in range(n):
+        if indptr[i + 1] > indptr[i]:
+            d = vals[indptr[i]]
+            out[i] = 1.0 / d if d != 0.0 else 0.0
     return out
 
 
@@ -577,8 +596,9 @@ class Hierarchy:
             self.coarse_inv = np.zeros((1, 1))
 
     def solve(self, indptr, cols, vals, b, x, rtol, max_iter):
-        """BiCGSTAB on the (current) matrix, preconditioned by this hierarchy; x in place."""
-        inv_diag = _inverse_diagonal(indptr, cols, vals)
+        """BiCGSTAB on the (current) matrix, preconditioned by this hierarchy; x in place.
+        The matrix is as :func:`assemble` writes it, each row's diagonal first."""
+        inv_diag = _inverse_leading_diagonal(indptr, vals)
         return _bicgstab(indptr, cols, vals, inv_diag, b, x, rtol, max_iter,
                          *self.a, self.inv_diag, self.v_off, *self.p, *self.r,
                          self.coarse_inv, self.n_levels, PRE_SWEEPS, POST_SWEEPS, OMEGA,

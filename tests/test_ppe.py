@@ -129,6 +129,79 @@ def test_solver_round_trips_through_pickle():
     assert np.array_equal(one.pressure, two.pressure)
 
 
+@pytest.mark.parametrize("structure", ["1:1", "vertical"])
+def test_assembled_rows_lead_with_their_diagonal(structure):
+    """The solve reads each row's diagonal from its first entry (no search along the row):
+    every assembled row must start with its diagonal and hold it once, with the waterline
+    walls' extrapolated rows too, so that the inverse equals a search's to the bit."""
+    kind, parent, prescribed, start, index, coeff, rho0, rho_star, dt, _ = system_of(
+        0.02, structure)
+    sc = scene_from_dict({"dr": 0.02, "depth": 0.2, "wave": {"amplitude": 0.06},
+                          "structure": structure, "t_end": 0.1, "dt": 0.001})
+    state, _ = build_particles(sc)
+    h = sc.h
+    extrapolated = (kind == WALL) & ~prescribed & (rho_star < 0.97 * rho_star.max())
+    assert extrapolated.any()
+    for ext in (None, extrapolated):
+        indptr, cols, vals, _, _ = ppe.assemble(kind, parent, prescribed, start, index, coeff,
+                                                rho0, rho_star, dt, 0.0, 1000.0, ext, state.x,
+                                                state.z, h, 9.81)
+        rows = np.arange(indptr.size - 1)
+        assert np.array_equal(cols[indptr[:-1]], rows)
+        row_of = np.repeat(rows, np.diff(indptr))
+        assert np.all(np.bincount(row_of[cols == row_of], minlength=rows.size) == 1)
+        fast = ppe._inverse_leading_diagonal(indptr, vals)
+        assert fast.tobytes() == ppe._inverse_diagonal(indptr, cols, vals).tobytes()
+
+
+def test_parallel_bodies_give_the_serial_bits(rng):
+    """Every kernel of the solve has a parallel and a serial body, chosen by size (rows above
+    PARALLEL_ROWS, dot products above DOT_PARALLEL_ROWS): both must give the same bits, so
+    that a run's answer does not depend on its thread count. The study's runs are below
+    either size, so the determinism test of whole runs never reaches the parallel bodies."""
+    import numba
+
+    if numba.config.NUMBA_NUM_THREADS < 2:
+        pytest.skip("one core: no second thread to split over")
+    before = numba.get_num_threads()
+    numba.set_num_threads(2)
+    try:
+        n = ppe.DOT_PARALLEL_ROWS + 12345
+        a, b = rng.normal(size=n), rng.normal(size=n)
+        part = ppe._block_room(n)
+        assert ppe._dot(a, b, part, True) == ppe._dot(a, b, part, False)
+        # a random M-matrix row pattern above PARALLEL_ROWS rows: products, residuals, sweeps
+        m, per_row = ppe.PARALLEL_ROWS + 4321, 9
+        cols = np.concatenate([np.arange(m)[:, None], rng.integers(0, m, (m, per_row - 1))],
+                              axis=1).ravel().astype(np.int64)
+        vals = np.concatenate([np.full((m, 1), 10.0), -rng.uniform(0, 1, (m, per_row - 1))],
+                              axis=1).ravel()
+        indptr = np.arange(0, m * per_row + 1, per_row, dtype=np.int64)
+        x, rhs = rng.normal(size=m), rng.normal(size=m)
+        inv_diag = ppe._inverse_diagonal(indptr, cols, vals)
+        for kernel, extra in ((ppe._matvec, ()), (ppe._residual, (rhs,))):
+            out_p, out_s = np.empty(m), np.empty(m)
+            kernel(indptr, cols, vals, x, *extra, out_p, True)
+            kernel(indptr, cols, vals, x, *extra, out_s, False)
+            assert out_p.tobytes() == out_s.tobytes(), kernel.__name__
+        out_p, out_s = np.empty(m), np.empty(m)
+        ppe._jacobi_sweep(indptr, cols, vals, inv_diag, 0.8, rhs, x, out_p, True)
+        ppe._jacobi_sweep(indptr, cols, vals, inv_diag, 0.8, rhs, x, out_s, False)
+        assert out_p.tobytes() == out_s.tobytes()
+        # and a whole preconditioned solve on it, on two threads and on one
+        h = ppe.Hierarchy(indptr, cols, vals)
+        assert h.n_levels > 1
+        sol = {}
+        for threads in (2, 1):
+            numba.set_num_threads(threads)
+            sol[threads] = np.zeros(m)
+            its, res = h.solve(indptr, cols, vals, rhs, sol[threads], 1e-10, 200)
+            assert res <= 1e-10
+        assert sol[1].tobytes() == sol[2].tobytes()
+    finally:
+        numba.set_num_threads(before)
+
+
 def test_one_neighbour_list_per_step_equals_two(monkeypatch):
     """The step's list at r^n with a skin serves r* as well: the same state as a list found
     again at r* (skin 0), to rounding, over 30 steps of a wave against a slope."""
