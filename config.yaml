@@ -9,9 +9,11 @@ scene_defaults:
 # t_end: auto = until the wave has run up and back down (isph.scenes.runup_end_time); with
 # stop: receded a run ends earlier, once both run-up measures have fallen below half their peak
 # (the same maximum run-up, 6 % fewer steps; benchmarks/savings.py). paddle_tail: the left end
-# wall is a piston paddle (scene key wave.paddle) and the crest starts where eta is 0.3 a at
-# it, instead of a fixed wall where eta is 0.01 a: 23-28 % fewer particles, no run-up moved
-# beyond the ensemble spread (benchmarks/paddle_ensembles.py; README, "What each saving does").
+# wall is a piston paddle (scene key wave.paddle) and the crest starts where eta is 0.5 a at
+# it, instead of a fixed wall where eta is 0.01 a: 29-33 % fewer particles (23-28 % at 0.3 a),
+# no run-up moved beyond the ensemble spread (benchmarks/paddle_ensembles.py for the paddle at
+# 0.3, benchmarks/variant_ensembles_paddle0.5_*.txt for 0.5 against 0.3; README, "What each
+# saving does").
 # ppe_rtol: each step's pressure solve stops at this relative residual (scene key ppe.rtol)
 # instead of the library's 1e-10: a fifth fewer PPE iterations; ensembles with the same starts
 # at both tolerances move the run-ups by 0.0-0.1 % on d = 0.2 m and -2.1 % to +1.9 % on 0.4 m,
@@ -22,7 +24,7 @@ runup:
   dt: 0.001
   t_end: auto
   stop: receded
-  paddle_tail: 0.3
+  paddle_tail: 0.5
   ppe_rtol: 1.0e-8
   cases:
     # test, a [m], d [m], slope (vertical:horizontal), particles in the paper's run
