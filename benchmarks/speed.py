@@ -38,7 +38,12 @@ STAGES = ("neighbours", "densities", "prediction", "assembly", "AMG setup", "PPE
 def scene_of(case: str, dr: float, t_end: float | None) -> dict:
     import yaml
 
-    from isph.study import convergence_scene, runup_scene, without_table2_savings
+    from isph.study import convergence_scene, runup_scene
+    try:
+        from isph.study import without_table2_savings
+    except ImportError:  # an isph from before the Table 2 savings (the "before" rows), whose
+        def without_table2_savings(runup):  # runup_scene reads none of them
+            return runup
 
     cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
     if case == "propagation":
