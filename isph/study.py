@@ -100,6 +100,53 @@ def timestep_scene(dt: float, ts: dict, defaults: dict | None = None) -> dict:
     return raw
 
 
+# Scene keys that say what a run writes, not what it computes: two scenes that differ only in
+# these are one run, and one file can serve both.
+OUTPUT_ONLY = ("name", "snapshots", "snapshot_interval")
+
+
+def run_key(raw: dict) -> str:
+    """What makes two raw scenes the same run: the validated scene (defaults filled in) without
+    the keys of :data:`OUTPUT_ONLY`, as sorted JSON."""
+    import json
+
+    from .parameters import scene_from_dict
+
+    scene = scene_from_dict(raw).to_dict()
+    for k in OUTPUT_ONLY:
+        scene.pop(k, None)
+    return json.dumps(scene, sort_keys=True, default=str)
+
+
+def timesteps_run_as_convergence(config: dict) -> dict:
+    """{dt: dr}: the time steps of config ``timestep`` whose run is a run of config
+    ``convergence`` (the same run but for its name and snapshots; in the committed config
+    dt = 0.001 s at dr = 0.01 m). Each runs once, as the convergence run at dr with the
+    time-step study's snapshots added (:func:`convergence_run_scene`), and the time-step study
+    reads that run's file."""
+    defaults = config.get("scene_defaults") or {}
+    conv = {run_key(convergence_scene(dr, config["convergence"], defaults)): dr
+            for dr in config["convergence"]["spacings"]}
+    shared = {}
+    for dt in config["timestep"]["steps"]:
+        dr = conv.get(run_key(timestep_scene(dt, config["timestep"], defaults)))
+        if dr is not None:
+            shared[dt] = dr
+    return shared
+
+
+def convergence_run_scene(dr: float, config: dict) -> dict:
+    """The scene the convergence run at ``dr`` is made with: :func:`convergence_scene`, with
+    the snapshots of the time-step run it also stands for, if any
+    (:func:`timesteps_run_as_convergence`)."""
+    defaults = config.get("scene_defaults") or {}
+    raw = convergence_scene(dr, config["convergence"], defaults)
+    for dt, shared_dr in timesteps_run_as_convergence(config).items():
+        if shared_dr == dr:
+            raw["snapshots"] = timestep_scene(dt, config["timestep"], defaults)["snapshots"]
+    return raw
+
+
 def fit_quadratic(x, y):
     """Least-squares y = c2 x^2 + c1 x + c0; returns (coefficients c2, c1, c0), their standard
     errors (NaN with fewer than four points; all NaN with fewer than three distinct x)."""

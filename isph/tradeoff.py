@@ -38,8 +38,8 @@ import xarray as xr
 from . import theory
 from .io import read_netcdf
 from .stability import _merge, _var as cf_variable
-from .study import (_attrs, _run_provenance, convergence_scene, crest_errors, runup_scene,
-                    without_table2_savings)
+from .study import (_attrs, _run_provenance, convergence_run_scene, convergence_scene,
+                    crest_errors, run_key, runup_scene, without_table2_savings)
 
 PROPAGATION = "propagation"
 AXES = ("dt", "cfl", "ppe_rtol", "scheme")  # what a sweep may vary, one at a time
@@ -145,13 +145,9 @@ def case_scene(config: dict, case: str, dr: float, setting: dict) -> dict:
 
 
 def scene_key(raw: dict) -> str:
-    """What makes two raw scenes the same run: the validated scene (defaults filled in)
-    without its name, as sorted JSON."""
-    from .parameters import scene_from_dict
-
-    scene = scene_from_dict(raw).to_dict()
-    scene.pop("name", None)
-    return json.dumps(scene, sort_keys=True, default=str)
+    """What makes two raw scenes the same run (:func:`isph.study.run_key`: the validated scene
+    without its name and snapshots, as sorted JSON)."""
+    return run_key(raw)
 
 
 def _settings_of(sweep: dict, schemes: dict) -> list[tuple[str, dict]]:
@@ -223,7 +219,7 @@ def known_runs(config: dict, runup="results/runs/runup/test{test:02d}.nc",
     defaults = config.get("scene_defaults") or {}
     known = [(runup_scene(c, config["runup"], defaults), runup.format(test=int(c["test"])))
              for c in config["runup"]["cases"]]
-    known += [(convergence_scene(dr, config["convergence"], defaults), convergence.format(dr=dr))
+    known += [(convergence_run_scene(dr, config), convergence.format(dr=dr))
               for dr in config["convergence"]["spacings"]]
     rc = config.get("runup_convergence")
     if rc:

@@ -40,3 +40,24 @@ def test_positions_are_bitwise_identical(runs, other):
     for name in ("x", "z", "u", "w", "p", "rho"):
         assert a[name].values.tobytes() == b[name].values.tobytes(), f"{name} differs ({other})"
     assert a.ppe_iterations.values.tolist() == b.ppe_iterations.values.tolist()
+
+
+def test_snapshots_do_not_change_the_run(tmp_path):
+    """A scene that also asks for snapshots is the same run (isph.study.run_key leaves them
+    out, so that one run serves two studies): every series bit for bit as without them."""
+    with_snaps = run(tmp_path, "with", 1)
+    plain = dict(SCENE)
+    plain.pop("snapshots")
+    scene = tmp_path / "plain.yaml"
+    scene.write_text(yaml.safe_dump(plain))
+    out = tmp_path / "plain.nc"
+    proc = subprocess.run([sys.executable, "-m", "isph", "run", str(scene), "-o", str(out),
+                           "--threads", "1", "--quiet"], capture_output=True, text=True,
+                          timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    without = read_netcdf(out)
+    assert with_snaps.sizes["snapshot_time"] == 2
+    series = [v for v in without.data_vars if without[v].dims in (("time",), ("step",))]
+    assert {"runup", "crest_elevation", "ppe_iterations", "ppe_residual"} <= set(series)
+    for name in series:
+        assert with_snaps[name].values.tobytes() == without[name].values.tobytes(), name

@@ -45,7 +45,31 @@ def test_committed_config_plans_the_whole_study():
     config = yaml.safe_load((ROOT / "config.yaml").read_text())
     assert int(counts["runup_case"]) == 21 == len(config["runup"]["cases"])
     assert int(counts["convergence_run"]) == len(config["convergence"]["spacings"]) == 3
-    assert int(counts["timestep_run"]) == 2
+    # dt = 0.001 s at dr = 0.01 m is the convergence run at that spacing: made once, there
+    assert int(counts["timestep_run"]) == 1
+
+
+def test_a_timestep_run_that_is_a_convergence_run_is_made_once():
+    """The time-step study's dt = 0.001 s run at dr = 0.01 m is the convergence study's run at
+    0.01 m but for its name and snapshots: the convergence run carries those snapshots and the
+    time-step study reads its file; a step that no convergence run has (0.002 s) keeps its own
+    run, and a changed time-step setting ends the sharing."""
+    from isph.study import (convergence_run_scene, convergence_scene, run_key,
+                            timestep_scene, timesteps_run_as_convergence)
+
+    config = yaml.safe_load((ROOT / "config.yaml").read_text())
+    assert timesteps_run_as_convergence(config) == {0.001: 0.01}
+    defaults = config.get("scene_defaults")
+    shared = convergence_run_scene(0.01, config)
+    own = timestep_scene(0.001, config["timestep"], defaults)
+    assert shared["snapshots"] == own["snapshots"] == [0.0, config["timestep"]["profile_time"]]
+    assert run_key(shared) == run_key(own)
+    for dr in (0.02, 0.005):  # the others are the plain convergence scenes
+        assert convergence_run_scene(dr, config) == convergence_scene(dr, config["convergence"],
+                                                                      defaults)
+    longer = {**config, "timestep": {**config["timestep"], "t_end": 1.5}}
+    assert timesteps_run_as_convergence(longer) == {}
+    assert "snapshots" not in convergence_run_scene(0.01, longer)
 
 
 def test_lint_is_clean():

@@ -7,7 +7,8 @@ from pathlib import Path
 import yaml
 
 from isph.plots import FIGURE_SOURCES
-from isph.study import convergence_scene, runup_scene, timestep_scene
+from isph.study import (convergence_run_scene, runup_scene, timestep_scene,
+                        timesteps_run_as_convergence)
 
 
 def _solver_hash(skip=()):
@@ -110,6 +111,11 @@ CONFIG_TEXT = yaml.safe_dump(config, sort_keys=False)
 CASES = {f"{c['test']:02d}": c for c in config["runup"]["cases"]}
 SPACINGS = {f"{dr:g}": dr for dr in config["convergence"]["spacings"]}
 STEPS = {f"{dt:g}": dt for dt in config["timestep"]["steps"]}
+# A time-step run that is a convergence run (the same scene but for its name and snapshots) is
+# made once, by convergence_run with the time-step study's snapshots, and read from there.
+_AS_CONVERGENCE = timesteps_run_as_convergence(config)
+TIMESTEP_FILES = [f"results/runs/convergence/dr{_AS_CONVERGENCE[dt]:g}.nc" if dt in _AS_CONVERGENCE
+                  else f"results/runs/timestep/dt{key}.nc" for key, dt in STEPS.items()]
 FIGURES = list(FIGURE_SOURCES)  # each figure and the gathered file it is drawn from
 TABLES = ["runup", "fit", "convergence", "timestep", "provenance"]  # isph.study.report_tables
 

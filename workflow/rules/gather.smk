@@ -34,9 +34,11 @@ rule gather_convergence:
 
 # What Fig. 1 and the summary need of the time-step runs (profiles at profile_time, crest
 # series, status), so that both are redrawn from committed files without the per-run files.
+# A time-step run that is a convergence run is read from the convergence run's file
+# (TIMESTEP_FILES, common.smk).
 rule gather_timestep:
     input:
-        runs=expand("results/runs/timestep/dt{dt}.nc", dt=STEPS),
+        runs=TIMESTEP_FILES,
     output:
         "results/timestep.nc",
     params:

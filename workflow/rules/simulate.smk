@@ -32,14 +32,14 @@ rule convergence_run:
     output:
         "results/runs/convergence/dr{dr}.nc",
     params:
-        scene=lambda w: convergence_scene(SPACINGS[w.dr], config["convergence"], DEFAULTS),
+        scene=lambda w: convergence_run_scene(SPACINGS[w.dr], config),
         solver=SOLVER,
     threads: 1
-    priority: lambda w: work_priority(convergence_scene(SPACINGS[w.dr], config["convergence"], DEFAULTS))
+    priority: lambda w: work_priority(convergence_run_scene(SPACINGS[w.dr], config))
     resources:
-        mem_mb=lambda w: mem_mb(convergence_scene(SPACINGS[w.dr], config["convergence"], DEFAULTS)),
+        mem_mb=lambda w: mem_mb(convergence_run_scene(SPACINGS[w.dr], config)),
         runtime=lambda w: runtime_min(
-            convergence_scene(SPACINGS[w.dr], config["convergence"], DEFAULTS)
+            convergence_run_scene(SPACINGS[w.dr], config)
         ),
     conda:
         "../envs/isph.yaml"
