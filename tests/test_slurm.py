@@ -224,8 +224,14 @@ def test_small_study_through_slurm_completes(studies):
     # every simulation was submitted as a SLURM job (the gathering and figures run locally)
     submitted = re.findall(r"has been submitted with SLURM jobid \d+ \(log: .*/rule_(\w+)/",
                            proc.stdout + proc.stderr)
+    from isph.study import timesteps_run_as_convergence
+
+    # a time-step run that is a convergence run is made once (SMALL has one: dt = 0.002 s at
+    # dr = 0.04 m)
+    shared = timesteps_run_as_convergence(SMALL)
+    assert len(shared) == 1
     n_runs = (len(SMALL["runup"]["cases"]) + len(SMALL["convergence"]["spacings"])
-              + len(SMALL["timestep"]["steps"]))
+              + len(SMALL["timestep"]["steps"]) - len(shared))
     assert len(submitted) == n_runs, submitted
     assert set(submitted) == {"runup_case", "convergence_run", "timestep_run"}
 
