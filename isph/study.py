@@ -6,6 +6,7 @@ The Snakemake workflow calls these; they know nothing of Snakemake.
 """
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -108,8 +109,6 @@ OUTPUT_ONLY = ("name", "snapshots", "snapshot_interval")
 def run_key(raw: dict) -> str:
     """What makes two raw scenes the same run: the validated scene (defaults filled in) without
     the keys of :data:`OUTPUT_ONLY`, as sorted JSON."""
-    import json
-
     from .parameters import scene_from_dict
 
     scene = scene_from_dict(raw).to_dict()

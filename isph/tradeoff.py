@@ -144,10 +144,9 @@ def case_scene(config: dict, case: str, dr: float, setting: dict) -> dict:
     return raw
 
 
-def scene_key(raw: dict) -> str:
-    """What makes two raw scenes the same run (:func:`isph.study.run_key`: the validated scene
-    without its name and snapshots, as sorted JSON)."""
-    return run_key(raw)
+# What makes two raw scenes the same run: the validated scene without its name and snapshots,
+# as sorted JSON (the study's own test, isph.study.run_key).
+scene_key = run_key
 
 
 def _settings_of(sweep: dict, schemes: dict) -> list[tuple[str, dict]]:

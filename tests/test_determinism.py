@@ -14,9 +14,9 @@ SCENE = {"dr": 0.04, "depth": 0.2, "wave": {"amplitude": 0.08}, "structure": "ve
          "flume_length": 1.6}
 
 
-def run(tmp_path, name, threads):
-    scene = tmp_path / "scene.yaml"
-    scene.write_text(yaml.safe_dump(SCENE))
+def run(tmp_path, name, threads, raw=SCENE):
+    scene = tmp_path / f"{name}.yaml"
+    scene.write_text(yaml.safe_dump(raw))
     out = tmp_path / f"{name}.nc"
     proc = subprocess.run([sys.executable, "-m", "isph", "run", str(scene), "-o", str(out),
                            "--threads", str(threads), "--quiet"],
@@ -46,16 +46,7 @@ def test_snapshots_do_not_change_the_run(tmp_path):
     """A scene that also asks for snapshots is the same run (isph.study.run_key leaves them
     out, so that one run serves two studies): every series bit for bit as without them."""
     with_snaps = run(tmp_path, "with", 1)
-    plain = dict(SCENE)
-    plain.pop("snapshots")
-    scene = tmp_path / "plain.yaml"
-    scene.write_text(yaml.safe_dump(plain))
-    out = tmp_path / "plain.nc"
-    proc = subprocess.run([sys.executable, "-m", "isph", "run", str(scene), "-o", str(out),
-                           "--threads", "1", "--quiet"], capture_output=True, text=True,
-                          timeout=300)
-    assert proc.returncode == 0, proc.stderr
-    without = read_netcdf(out)
+    without = run(tmp_path, "plain", 1, {k: v for k, v in SCENE.items() if k != "snapshots"})
     assert with_snaps.sizes["snapshot_time"] == 2
     series = [v for v in without.data_vars if without[v].dims in (("time",), ("step",))]
     assert {"runup", "crest_elevation", "ppe_iterations", "ppe_residual"} <= set(series)
