@@ -50,34 +50,58 @@ def build_cells(x, z, size):
 
 
 @parallel
-def _fill_capped(x, z, radius2, xmin, zmin, size, ncx, ncz, cell_start, order, cap, slots,
-                 counts):
-    """The neighbours of i into slots[i*cap : i*cap + counts[i]], in cell order, then by
-    particle number. A particle with more than ``cap`` has its count right but its slots
-    incomplete (the caller checks)."""
-    n = x.shape[0]
-    for i in prange(n):
-        cx, cz = _cell_of(x[i], z[i], xmin, zmin, size, ncx, ncz)
-        k = 0
-        base = i * cap
-        for bz in range(max(cz - 1, 0), min(cz + 2, ncz)):
-            for bx in range(max(cx - 1, 0), min(cx + 2, ncx)):
-                c = bx + ncx * bz
-                for s in range(cell_start[c], cell_start[c + 1]):
-                    j = order[s]
-                    dx = x[i] - x[j]
-                    dz = z[i] - z[j]
-                    if j != i and dx * dx + dz * dz < radius2:
-                        if k < cap:
-                            slots[base + k] = j
-                        k += 1
-        counts[i] = k
+def _fill_by_cell(xs, zs, radius2, ncx, ncz, cell_start, order, cap, slots, counts):
+    """The neighbours of i into slots[i*(cap+1) : i*(cap+1) + counts[i]], in cell order, then
+    by particle number. ``xs``, ``zs`` are the positions in cell order (x[order], z[order]).
+
+    Cell by cell: the particles of the 3 x 3 block of cells around a cell are three runs of
+    the cell-ordered arrays (one per row of cells), copied once into a contiguous candidate
+    list that every particle of the cell then tests in a loop the compiler vectorises. A
+    particle with more than ``cap`` has its count right but its slots incomplete (the caller
+    checks)."""
+    stride = cap + 1
+    for c in prange(ncx * ncz):
+        first, last = cell_start[c], cell_start[c + 1]
+        if first == last:
+            continue
+        cx, cz = c % ncx, c // ncx
+        bx0, bx1 = max(cx - 1, 0), min(cx + 1, ncx - 1)
+        bz0, bz1 = max(cz - 1, 0), min(cz + 2, ncz)
+        m = 0
+        for bz in range(bz0, bz1):
+            m += cell_start[bx1 + ncx * bz + 1] - cell_start[bx0 + ncx * bz]
+        cand = np.empty(m, dtype=np.int64)   # positions in cell order of the candidates
+        cx_ = np.empty(m)
+        cz_ = np.empty(m)
+        q = 0
+        for bz in range(bz0, bz1):
+            for s in range(cell_start[bx0 + ncx * bz], cell_start[bx1 + ncx * bz + 1]):
+                cand[q] = s
+                cx_[q] = xs[s]
+                cz_[q] = zs[s]
+                q += 1
+        inside = np.empty(m, dtype=np.bool_)
+        for si in range(first, last):
+            xi, zi = xs[si], zs[si]
+            for q in range(m):
+                dx = xi - cx_[q]
+                dz = zi - cz_[q]
+                inside[q] = dx * dx + dz * dz < radius2
+            i = order[si]
+            base = i * stride
+            k = 0
+            for q in range(m):
+                if inside[q] and cand[q] != si:
+                    if k < cap:
+                        slots[base + k] = order[cand[q]]
+                    k += 1
+            counts[i] = k
 
 
 @parallel
-def _compact(slots, cap, start, index):
+def _compact(slots, stride, start, index):
     for i in prange(start.shape[0] - 1):
-        base = i * cap
+        base = i * stride
         for k in range(start[i + 1] - start[i]):
             index[start[i] + k] = slots[base + k]
 
@@ -93,11 +117,11 @@ def neighbour_list(x, z, radius, spacing=None):
     n = x.shape[0]
     xmin, zmin, ncx, ncz, cell_start, order = build_cells(x, z, radius)
     cap = 32 if spacing is None else int(2.0 * math.pi * (radius / spacing) ** 2) + 8
+    xs, zs = x[order], z[order]
     counts = np.empty(n, dtype=np.int64)
     while True:
-        slots = np.empty(n * cap, dtype=np.int64)
-        _fill_capped(x, z, radius * radius, xmin, zmin, radius, ncx, ncz, cell_start, order,
-                     cap, slots, counts)
+        slots = np.empty(n * (cap + 1), dtype=np.int64)
+        _fill_by_cell(xs, zs, radius * radius, ncx, ncz, cell_start, order, cap, slots, counts)
         most = int(counts.max(initial=0))
         if most <= cap:
             break
@@ -105,5 +129,5 @@ def neighbour_list(x, z, radius, spacing=None):
     start = np.zeros(n + 1, dtype=np.int64)
     np.cumsum(counts, out=start[1:])
     index = np.empty(start[-1], dtype=np.int64)
-    _compact(slots, cap, start, index)
+    _compact(slots, cap + 1, start, index)
     return start, index

@@ -56,3 +56,24 @@ def test_list_sized_by_spacing_equals_unsized_list(rng, spacing):
     start2, index2 = neighbour_list(x, z, 0.048)
     start1, index1 = neighbour_list(x, z, 0.048, spacing)
     assert np.array_equal(start1, start2) and np.array_equal(index1, index2)
+
+
+def test_order_is_by_cell_then_particle_number(rng):
+    """The documented order of a particle's list, which every pair sum follows (so that its
+    bits do not depend on how the list is built): by the cell of edge ``radius`` a neighbour
+    sits in (row by row from the lowest), then by particle number. Brute force, on a jittered
+    lattice and on random points."""
+    radius = 0.05
+    gx, gz = np.meshgrid(np.arange(40) * 0.02, np.arange(12) * 0.02)
+    sets = [(gx.ravel() + rng.uniform(-0.004, 0.004, gx.size),
+             gz.ravel() + rng.uniform(-0.004, 0.004, gz.size)),
+            (rng.uniform(0, 1.0, 900), rng.uniform(0, 0.3, 900))]
+    for x, z in sets:
+        start, index = neighbour_list(x, z, radius, 0.02)
+        xmin, zmin = x.min() - 1e-9 * radius, z.min() - 1e-9 * radius
+        ncx = int((x.max() - xmin) / radius) + 1
+        cell = (np.minimum(((x - xmin) / radius).astype(int), ncx - 1)
+                + ncx * ((z - zmin) / radius).astype(int))
+        for i, members in enumerate(brute_force(x, z, radius)):
+            expected = sorted(members, key=lambda j: (cell[j], j))
+            assert index[start[i]:start[i + 1]].tolist() == expected
