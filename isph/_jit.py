@@ -17,6 +17,9 @@ FASTMATH = {"nsz", "arcp", "contract", "afn", "reassoc"}
 serial = numba.njit(cache=True, fastmath=FASTMATH, error_model="numpy")
 parallel = numba.njit(cache=True, fastmath=FASTMATH, error_model="numpy", parallel=True)
 prange = numba.prange
+# IEEE arithmetic without fastmath: each operation rounded as written, so that a loop gives
+# the same bits as the numpy expression it replaces (the step's state updates)
+exact = numba.njit(cache=True, error_model="numpy")
 
 
 # Below this many particles a second thread gains little (the parallel regions are short), and

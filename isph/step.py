@@ -27,12 +27,14 @@ wall and the intermediate density of the water beside it the paddle's push.
 """
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 
 import numpy as np
 
 from . import ppe
+from ._jit import exact
 from .kernels import SUPPORT, kernel_w
 from .neighbours import neighbour_list
 from .operators import (FLUID, WALL, corrected_pressure_gradient, density_summation,
@@ -61,6 +63,70 @@ class Constants:
     density_relaxation: float = 0.0
     extrapolated_waterline_walls: bool = False
     dr: float | None = None   # initial particle spacing [m] (sizes the neighbour search)
+
+
+@exact
+def largest_fluid_speed(u, w, fluid):
+    """max |u_i| over the fluid particles [m/s] (0 with none, NaN if any is NaN)."""
+    top = 0.0
+    for i in range(u.shape[0]):
+        if fluid[i]:
+            s = math.sqrt(u[i] ** 2 + w[i] ** 2)
+            if s > top:
+                top = s
+            elif s != s:
+                return np.nan
+    return top
+
+
+@exact
+def predicted_velocity(u, w, ax, az, fluid, dt, gravity):
+    """u* = u^n + (a_visc - g e_z) dt of Eqs. 5-6 for fluid, 0 for walls and dummies [m/s]."""
+    n = u.shape[0]
+    u_star = np.zeros(n)
+    w_star = np.zeros(n)
+    for i in range(n):
+        if fluid[i]:
+            u_star[i] = u[i] + ax[i] * dt
+            w_star[i] = w[i] + (az[i] - gravity) * dt
+    return u_star, w_star
+
+
+@exact
+def predicted_positions(x, z, u_star, w_star, dt):
+    """r* = r^n + u* dt (Eq. 7) [m], and the largest |u*| dt moved [m] (NaN if any is NaN)."""
+    n = x.shape[0]
+    x_star = np.empty(n)
+    z_star = np.empty(n)
+    fastest = 0.0
+    finite = True
+    for i in range(n):
+        x_star[i] = x[i] + u_star[i] * dt
+        z_star[i] = z[i] + w_star[i] * dt
+        s = math.sqrt(u_star[i] ** 2 + w_star[i] ** 2)
+        if s > fastest:
+            fastest = s
+        elif s != s:
+            finite = False
+    return x_star, z_star, (fastest if finite else np.nan) * dt
+
+
+@exact
+def corrected_velocity_and_positions(x, z, u, w, u_star, w_star, gx, gz, fluid, dt):
+    """u^(n+1) = u* - (1/rho) grad P dt (Eqs. 10, 12) and r^(n+1) = r^n + (u^n + u^(n+1)) dt / 2
+    (Eq. 13) for fluid; walls and dummies keep their place and u = 0."""
+    n = x.shape[0]
+    u_new = np.zeros(n)
+    w_new = np.zeros(n)
+    x_new = x.copy()
+    z_new = z.copy()
+    for i in range(n):
+        if fluid[i]:
+            u_new[i] = u_star[i] - gx[i] * dt
+            w_new[i] = w_star[i] - gz[i] * dt
+            x_new[i] = x[i] + 0.5 * (u_new[i] + u[i]) * dt
+            z_new[i] = z[i] + 0.5 * (w_new[i] + w[i]) * dt
+    return u_new, w_new, x_new, z_new
 
 
 def reference_density(mass, dr, h):
@@ -130,7 +196,7 @@ def advance(state: Particles, c: Constants, dt: float, flume: Flume,
     #    too. The kernel and its gradient are zero beyond 2h, so the extra pairs add exact
     #    zeros to every sum. Should u* outrun the bound (a strong viscous kick), the list is
     #    found again at r*.
-    speed = float(np.sqrt(u[fluid] ** 2 + w[fluid] ** 2).max(initial=0.0)) + c.gravity * dt
+    speed = largest_fluid_speed(u, w, fluid) + c.gravity * dt
     skin = 2.0 * SKIN_SAFETY * speed * dt
     start, index = neighbour_list(x, z, radius + skin, c.dr)
     clock.lap("neighbours")
@@ -146,17 +212,14 @@ def advance(state: Particles, c: Constants, dt: float, flume: Flume,
                                       c.h, c.eta)
     else:  # inviscid: the term is zero, skip its pass over the pairs
         ax = az = np.zeros_like(x)
-    u_star = np.where(fluid, u + ax * dt, 0.0)
-    w_star = np.where(fluid, w + (az - c.gravity) * dt, 0.0)
+    u_star, w_star = predicted_velocity(u, w, ax, az, fluid, dt, c.gravity)
     if paddle is not None:  # a paddle moves over the step at its mid-step velocity
         paddle_u = paddle.velocity(t + 0.5 * dt)
         u_star[paddle.mask] = paddle_u
-    x_star = x + u_star * dt
-    z_star = z + w_star * dt
+    x_star, z_star, moved = predicted_positions(x, z, u_star, w_star, dt)
     clock.lap("prediction")
 
     # 3. Intermediate density, Eq. 8, at r*.
-    moved = float(np.sqrt(u_star ** 2 + w_star ** 2).max(initial=0.0)) * dt
     if 2.0 * moved <= skin:
         start_s, index_s = start, index
     else:
@@ -196,12 +259,9 @@ def advance(state: Particles, c: Constants, dt: float, flume: Flume,
         gx, gz = corrected_pressure_gradient(x_star, z_star, sol.pressure, rho_star_pair, kind,
                                              parent, free_surface, start_s, index_s, c.mass,
                                              c.h, c.rho_ref, gx, gz)
-    u_new = np.where(fluid, u_star - gx * dt, 0.0)
-    w_new = np.where(fluid, w_star - gz * dt, 0.0)
-
     # 7. Positions, Eq. 13: trapezoidal in the old and new velocities.
-    x_new = np.where(fluid, x + 0.5 * (u_new + u) * dt, x)
-    z_new = np.where(fluid, z + 0.5 * (w_new + w) * dt, z)
+    u_new, w_new, x_new, z_new = corrected_velocity_and_positions(x, z, u, w, u_star, w_star,
+                                                                  gx, gz, fluid, dt)
     left_x = left_u = 0.0
     if paddle is not None:  # the paddle where the prediction put it, at its own velocity
         x_new[paddle.mask] = x_star[paddle.mask]
