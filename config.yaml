@@ -8,7 +8,11 @@ scene_defaults:
 # Run-up on steep slopes, Table 2 of the paper, all at dr = 0.02 m and dt = 0.001 s.
 # t_end: auto = until the wave has run up and back down (isph.scenes.runup_end_time); with
 # stop: receded a run ends earlier, once both run-up measures have fallen below half their peak
-# (the same maximum run-up, 6 % fewer steps; benchmarks/savings.py). paddle_tail: the left end
+# (the same maximum run-up, 6 % fewer steps; benchmarks/savings.py), and with
+# receded_fraction: 0.8 once both are below 0.8 of their peaks: 10 % less run-up time, every
+# maximum the same (a stop cannot move a maximum reached before it). In 69 series (these 21 and
+# 48 ensemble members) the two measures never both fell below 0.906 of their peaks before
+# either rose higher (README, "What each saving does"). paddle_tail: the left end
 # wall is a piston paddle (scene key wave.paddle) and the crest starts where eta is 0.5 a at
 # it, instead of a fixed wall where eta is 0.01 a: 29-33 % fewer particles (23-28 % at 0.3 a),
 # no run-up moved beyond the ensemble spread (benchmarks/paddle_ensembles.py for the paddle at
@@ -24,6 +28,7 @@ runup:
   dt: 0.001
   t_end: auto
   stop: receded
+  receded_fraction: 0.8
   paddle_tail: 0.5
   ppe_rtol: 1.0e-8
   cases:

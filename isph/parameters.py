@@ -65,6 +65,9 @@ KEYS = {
     "snapshots": ("s", "each 0 <= t <= t_end", [], "times at which every particle's state is written"),
     "stop": ("-", " | ".join(STOPS), "t_end",
              "run to t_end, or stop earlier once the run-up has peaked and drawn back (receded)"),
+    "receded_fraction": ("-", "0 < receded_fraction < 1", 0.5,
+                         "with stop: receded, the run ends once both run-up measures have "
+                         "fallen below this fraction of their peaks"),
     "snapshot_interval": ("s", "0 (none) | 0 < snapshot_interval <= t_end", 0.0,
                           "also write every particle's state at 0, interval, 2 interval, ... <= t_end "
                           "(for animations)"),
@@ -121,6 +124,7 @@ class Scene:
     snapshots: tuple = field(default_factory=tuple)
     snapshot_interval: float = 0.0
     stop: str = "t_end"
+    receded_fraction: float = 0.5
     output_interval: float = 0.01
     beta: float = 0.97
     h_over_dr: float = 1.2
@@ -152,6 +156,8 @@ class Scene:
         out["snapshots"] = list(d["snapshots"])
         out["snapshot_interval"] = d["snapshot_interval"]
         out["stop"] = d["stop"]
+        if d["receded_fraction"] != 0.5:  # absent: the default (a default scene's dict is unchanged)
+            out["receded_fraction"] = d["receded_fraction"]
         out["wave"] = {"amplitude": d["amplitude"], "velocity": d["velocity"], "theory": d["theory"],
                        "tail": d["tail"],
                        "crest_x": d["crest_x"]}
@@ -299,6 +305,9 @@ def scene_from_dict(raw: dict) -> Scene:
         _fail("snapshot_interval", snapshot_interval,
               f"at most 100000 snapshots, snapshot_interval >= t_end / 100000 = {t_end / 1e5:g}")
     stop = _choice("stop", raw.get("stop", "t_end"), STOPS)
+    receded_fraction = _number("receded_fraction", raw.get("receded_fraction", 0.5),
+                               KEYS["receded_fraction"][1], lo=0, hi=1, lo_open=True,
+                               hi_open=True)
     output_interval = _number("output_interval", raw.get("output_interval", 0.01),
                               f"0 < output_interval <= t_end = {t_end:g}", lo=0, hi=t_end, lo_open=True)
     if t_end / output_interval > 1e6:
@@ -331,7 +340,8 @@ def scene_from_dict(raw: dict) -> Scene:
     return Scene(dr=dr, depth=depth, structure=structure, t_end=t_end, dt=dt, amplitude=amplitude,
                  velocity=velocity, theory=theory, crest_x=crest_x, structure_height=structure_height,
                  flume_length=flume_length, cfl=cfl, dt_max=dt_max, snapshots=snapshots,
-                 snapshot_interval=snapshot_interval, stop=stop, tail=tail,
+                 snapshot_interval=snapshot_interval, stop=stop,
+                 receded_fraction=receded_fraction, tail=tail,
                  paddle=paddle, paddle_tail=paddle_tail,
                  output_interval=output_interval, beta=beta, h_over_dr=h_over_dr,
                  viscosity=viscosity, density=density, gravity=gravity,

@@ -341,9 +341,9 @@ class Outputs:
 class RunupReceded:
     """The stop criterion ``stop: receded``: a run-up run ends at the output where both run-up
     measures (the gauge and the highest particle) have peaked at a or more and fallen back
-    below half their peak: the water has run up and drawn back, and nothing later can raise
-    the maximum run-up (a reflected wave returns to the structure only after crossing the
-    flume twice). Checked at each new output."""
+    below ``receded_fraction`` of their peaks (half by default): the water has run up and
+    drawn back, and nothing later can raise the maximum run-up (a reflected wave returns to
+    the structure only after crossing the flume twice). Checked at each new output."""
 
     def __init__(self):
         self.seen = 0
@@ -354,13 +354,15 @@ class RunupReceded:
             return
         self.seen = len(rec.runup)
         a = sim.scene.amplitude
+        fraction = sim.scene.receded_fraction
         for series in (rec.runup, rec.runup_particle):
             values = np.asarray(series, float)
             peak = np.nanmax(values) if np.isfinite(values).any() else np.nan
-            if not (peak >= a > 0) or not values[-1] < 0.5 * peak:
+            if not (peak >= a > 0) or not values[-1] < fraction * peak:
                 return
+        share = "half" if fraction == 0.5 else f"{fraction:g} of"
         sim.stopped = (f"stop: receded at t = {rec.time[-1]:.6g} s (both run-up measures below "
-                       f"half their peaks)")
+                       f"{share} their peaks)")
 
 
 class Snapshots:

@@ -20,9 +20,10 @@ from .scenes import SLOPE_ANGLE, runup_end_time
 
 def runup_scene(case: dict, runup: dict, defaults: dict | None = None) -> dict:
     """Scene of one Table 2 case (keys test, a, d, slope) with the study settings ``runup``
-    (dr, dt, t_end, and optionally stop, tail, paddle_tail and ppe_rtol: with paddle_tail the
-    left end wall is a piston paddle, scene keys wave.paddle and wave.paddle_tail; ppe_rtol is
-    the scene key ppe.rtol)."""
+    (dr, dt, t_end, and optionally stop, receded_fraction, tail, paddle_tail and ppe_rtol:
+    with paddle_tail the left end wall is a piston paddle, scene keys wave.paddle and
+    wave.paddle_tail; receded_fraction and ppe_rtol are the scene keys receded_fraction and
+    ppe.rtol)."""
     tail = runup.get("tail", 0.01)
     t_end = runup["t_end"]
     if t_end == "auto":
@@ -33,6 +34,8 @@ def runup_scene(case: dict, runup: dict, defaults: dict | None = None) -> dict:
                 "t_end": float(t_end), "dt": runup["dt"]})
     if "stop" in runup:
         raw["stop"] = runup["stop"]
+    if runup.get("receded_fraction") is not None:
+        raw["receded_fraction"] = float(runup["receded_fraction"])
     if runup.get("paddle_tail") is not None:
         raw["wave"].update(paddle=True, paddle_tail=runup["paddle_tail"])
     if runup.get("ppe_rtol") is not None:
@@ -40,9 +43,10 @@ def runup_scene(case: dict, runup: dict, defaults: dict | None = None) -> dict:
     return raw
 
 
-# Settings of config runup that are savings adopted for the Table 2 study alone, each judged
-# there by ensembles: the paddle (paddle_tail) and the looser PPE tolerance (ppe_rtol).
-TABLE2_SAVINGS = ("paddle_tail", "ppe_rtol")
+# Settings of config runup that are savings adopted for the Table 2 study alone: the paddle
+# (paddle_tail) and the looser PPE tolerance (ppe_rtol), each judged there by ensembles, and
+# the earlier stop (receded_fraction), which cannot move a maximum reached before it.
+TABLE2_SAVINGS = ("paddle_tail", "ppe_rtol", "receded_fraction")
 
 
 def without_table2_savings(runup: dict) -> dict:

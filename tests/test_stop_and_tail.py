@@ -47,6 +47,37 @@ def test_stop_receded_ends_after_the_peak_with_the_same_run_up():
     assert np.array_equal(early.runup.values, full.runup.values[:n])
 
 
+def test_receded_fraction_stops_where_both_measures_fall_below_it():
+    """With receded_fraction: 0.8 the run stops at the first output where both run-up
+    measures are below 0.8 of their peaks (each peak at least a), later than no output where
+    that held and earlier than the default's half; its series is the start of the full run's,
+    so the maxima are the same."""
+    base = {"dr": 0.04, "depth": 0.2, "wave": {"amplitude": 0.08}, "structure": "vertical",
+            "t_end": runup_end_time(0.08, 0.2, "vertical") + 0.3, "dt": 0.002}
+    full = run_scene(base, threads=1)
+    half = run_scene(dict(base, stop="receded"), threads=1)
+    early = run_scene(dict(base, stop="receded", receded_fraction=0.8), threads=1)
+    n = early.sizes["time"]
+    assert n < half.sizes["time"]
+    assert "below 0.8 of their peaks" in early.attrs["status_reason"]
+    g, p = full.runup.values, full.runup_particle.values
+    below = [bool(np.nanmax(g[:k + 1]) >= 0.08 and np.nanmax(p[:k + 1]) >= 0.08
+                  and g[k] < 0.8 * np.nanmax(g[:k + 1]) and p[k] < 0.8 * np.nanmax(p[:k + 1]))
+             for k in range(g.size)]
+    assert below.index(True) == n - 1
+    assert np.array_equal(early.runup.values, g[:n])
+    assert early.attrs["max_runup"] == full.attrs["max_runup"]
+    assert early.attrs["max_runup_particle"] == full.attrs["max_runup_particle"]
+
+
+@pytest.mark.parametrize("bad", [0.0, 1.0, -0.5, "half"])
+def test_receded_fraction_out_of_range_is_refused(bad):
+    with pytest.raises(ValueError, match=r"receded_fraction.*0 < receded_fraction < 1"):
+        scene_from_dict({"dr": 0.02, "depth": 0.2, "wave": {"amplitude": 0.06},
+                         "structure": "1:1", "t_end": 1.0, "dt": 0.001, "stop": "receded",
+                         "receded_fraction": bad})
+
+
 def test_still_water_never_stops_early():
     sc = {"dr": 0.04, "depth": 0.2, "structure": "1:1", "t_end": 0.2, "dt": 0.002,
           "stop": "receded"}

@@ -32,6 +32,13 @@ properties:
       stop:
         enum: [t_end, receded]
         description: scene key stop; receded ends a run once its run-up has peaked and drawn back
+      receded_fraction:
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        description: >-
+          with stop: receded, a run ends once both run-up measures have fallen below this
+          fraction of their peaks (scene key receded_fraction; absent, the library's 0.5)
       paddle_tail: &paddle_tail
         type: number
         minimum: 0.001
