@@ -75,6 +75,12 @@ def work_seconds(raw_scene, count_scene=None):
     return 1e-6 * us_per_particle_step(n) * n * raw_steps(raw_scene)
 
 
+# Gathering and drawing jobs outrank every simulation: each runs as soon as its runs are
+# done (the convergence and time-step files and Figs. 1-2 while the last Table 2 runs are still
+# going), so that only what needs the Table 2 runs is left after the last of them.
+POSTPROCESS_PRIORITY = 10 ** 9
+
+
 def work_priority(raw_scene, count_scene=None):
     """A simulation job's priority: its estimated seconds (work_seconds)."""
     return max(1, int(work_seconds(raw_scene, count_scene)))

@@ -13,6 +13,7 @@ rule figure:
         pdf="results/figures/{fig}.pdf",
     params:
         code=code_hash("figures.py"),
+    priority: POSTPROCESS_PRIORITY
     conda:
         "../envs/isph.yaml"
     log:
@@ -37,6 +38,7 @@ rule table:
         ),
     params:
         code=code_hash("tables.py"),
+    priority: POSTPROCESS_PRIORITY
     conda:
         "../envs/isph.yaml"
     log:
@@ -54,6 +56,7 @@ rule summary:
         "results/summary.md",
     params:
         code=code_hash("summary.py"),
+    priority: POSTPROCESS_PRIORITY
     conda:
         "../envs/isph.yaml"
     log:

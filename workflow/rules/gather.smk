@@ -7,6 +7,7 @@ rule gather_runup:
         cases=list(CASES.values()),
         config_text=CONFIG_TEXT,
         code=code_hash("gather_runup.py"),
+    priority: POSTPROCESS_PRIORITY
     conda:
         "../envs/isph.yaml"
     log:
@@ -24,6 +25,7 @@ rule gather_convergence:
         spacings=list(SPACINGS.values()),
         config_text=CONFIG_TEXT,
         code=code_hash("gather_convergence.py"),
+    priority: POSTPROCESS_PRIORITY
     conda:
         "../envs/isph.yaml"
     log:
@@ -46,6 +48,7 @@ rule gather_timestep:
         profile_time=config["timestep"]["profile_time"],
         config_text=CONFIG_TEXT,
         code=code_hash("gather_timestep.py"),
+    priority: POSTPROCESS_PRIORITY
     conda:
         "../envs/isph.yaml"
     log:
