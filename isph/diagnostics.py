@@ -74,7 +74,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._jit import parallel, prange, serial
+from ._jit import exact, parallel, prange, serial
 from .kernels import kernel_w
 from .neighbours import build_cells
 from .operators import FLUID
@@ -327,13 +327,38 @@ def fluid_budget(z, u, w, rho, kind, mass, gravity) -> FluidBudget:
     return FluidBudget(volume, kinetic, potential)
 
 
+@exact
+def _sound(x, z, u, w, p, rho, kind, planes, inside, z_high, x_high, low, speed_limit):
+    """True when every check of :func:`blow_up_check` passes, in one pass and with its very
+    arithmetic (each face's n . (r - r0) as written, hypot for the speed); ``planes`` holds a
+    face's (px, pz, nx, nz) per row, ``inside`` the depth behind a face allowed (< 0)."""
+    for i in range(x.shape[0]):
+        if not (math.isfinite(x[i]) and math.isfinite(z[i]) and math.isfinite(u[i])
+                and math.isfinite(w[i]) and math.isfinite(p[i]) and math.isfinite(rho[i])):
+            return False
+        if kind[i] != FLUID:
+            continue
+        d = math.inf
+        for k in range(planes.shape[0]):
+            d = min(d, planes[k, 2] * (x[i] - planes[k, 0]) + planes[k, 3] * (z[i] - planes[k, 1]))
+        if (d < inside or z[i] > z_high or x[i] > x_high or x[i] < low or z[i] < low
+                or math.hypot(u[i], w[i]) > speed_limit):
+            return False
+    return True
+
+
 def blow_up_check(x, z, u, w, p, kind, flume, speed_limit, rho=None):
     """Name of the first failed check and why, or None when the state is sound.
 
     Checks, in order: every position, velocity, pressure and (when given) density finite
     (NaN or infinity); no fluid particle behind a wall line (more than dr/2 inside a solid
     face), below the bed, above twice the height of the flume or beyond its ends; no fluid
-    speed above ``speed_limit`` [m/s]."""
+    speed above ``speed_limit`` [m/s]. A sound state is passed in one compiled pass; the
+    checks below, which name what failed, run only when it is not."""
+    planes = np.array([(px, pz, nx, nz) for (px, pz), (nx, nz) in flume.half_planes()])
+    if _sound(x, z, u, w, p, p if rho is None else rho, kind, planes, -0.5 * flume.dr,
+              2.0 * flume.z_top, flume.x_end + flume.dr, -flume.dr, float(speed_limit)):
+        return None
     arrays = (("x", x), ("z", z), ("u", u), ("w", w), ("p", p))
     if rho is not None:
         arrays += (("rho", rho),)

@@ -24,11 +24,37 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from . import theory
+from ._jit import exact
 from .operators import DUMMY, FLUID, WALL
 from .parameters import Scene, SceneError
 
 SLOPE_ANGLE = {"1:1": math.atan(1.0), "2:1": math.atan(2.0), "4:1": math.atan(4.0),
                "8:1": math.atan(8.0), "vertical": 0.5 * math.pi}
+
+
+@exact
+def _put_back(x, z, u, w, movable, faces):
+    """:meth:`Flume.keep_inside` for the faces (px, pz, nx, nz, face velocity u), one row each
+    and taken in order: a particle with n . (r - r0) < 0 is moved along n onto the face and
+    loses its velocity into it, relative to the face. Returns how many were moved."""
+    count = 0
+    for i in range(x.shape[0]):
+        if not movable[i]:
+            continue
+        moved = False
+        for k in range(faces.shape[0]):
+            px, pz, nx, nz, face_u = faces[k, 0], faces[k, 1], faces[k, 2], faces[k, 3], faces[k, 4]
+            d = nx * (x[i] - px) + nz * (z[i] - pz)
+            if d < 0.0:
+                moved = True
+                x[i] -= d * nx
+                z[i] -= d * nz
+                vn = (u[i] - face_u) * nx + w[i] * nz
+                into = vn if (vn < 0.0 or vn != vn) else 0.0
+                u[i] -= into * nx
+                w[i] -= into * nz
+        count += moved
+    return count
 
 
 @dataclass(frozen=True)
@@ -74,22 +100,10 @@ class Flume:
         of a thin film slipping through the wall line, not part of the paper's scheme. The
         left end wall may be a paddle: its face at ``left_x`` [m], moving at ``left_u`` [m/s]
         (the velocity into it is then taken relative to it)."""
-        count = np.zeros(x.shape, dtype=bool)
         planes = self.half_planes(left_x)
         face_us = [left_u] + [0.0] * (len(planes) - 1)  # the left end wall comes first
-        for ((px, pz), (nx, nz)), face_u in zip(planes, face_us):
-            d = nx * (x - px) + nz * (z - pz)
-            out = movable & (d < 0.0)
-            if not out.any():
-                continue
-            count |= out
-            x[out] -= d[out] * nx
-            z[out] -= d[out] * nz
-            vn = (u[out] - face_u) * nx + w[out] * nz
-            into = np.minimum(vn, 0.0)
-            u[out] -= into * nx
-            w[out] -= into * nz
-        return int(count.sum())
+        table = np.array([(px, pz, nx, nz, fu) for ((px, pz), (nx, nz)), fu in zip(planes, face_us)])
+        return int(_put_back(x, z, u, w, movable, table))
 
     def polyline_distance(self, x, z):
         """Unsigned distance from the face polyline [m]."""

@@ -59,3 +59,57 @@ def test_sound_run_is_not_stopped(tmp_path):
     with open(os.devnull, "w") as log:
         assert run_to_file(SCENE, out, threads=1, log=log, progress=False) == "completed"
     assert read_netcdf(out).sizes["step"] == 25
+
+
+def test_compiled_pass_decides_as_the_named_checks(rng):
+    """blow_up_check passes a state in one compiled pass and names a failure with numpy. The
+    pass must say "sound" exactly when the named checks find nothing, also where a particle
+    sits right at a bound (just behind a face, at the speed limit)."""
+    from isph import diagnostics, scene_from_dict
+    from isph.simulation import Simulation
+
+    sim = Simulation.start(scene_from_dict(SCENE))
+    s, flume = sim.state, sim.flume
+    fluid = np.flatnonzero(s.kind == 0)
+    limit = sim.speed_limit
+    planes = np.array([(px, pz, nx, nz) for (px, pz), (nx, nz) in flume.half_planes()])
+    verdicts = []
+    for trial in range(300):
+        x, z, u, w, p, rho = (a.copy() for a in (s.x, s.z, s.u, s.w, s.p, s.rho))
+        k = int(rng.choice(fluid))
+        move = trial % 6
+        if move == 0:    # onto a face, a hair either side of dr/2 behind it
+            (px, pz), (nx, nz) = flume.half_planes()[trial % 3]
+            depth = 0.5 * flume.dr * (1 + rng.choice([-1e-12, 0.0, 1e-12]))
+            off = nx * (x[k] - px) + nz * (z[k] - pz)
+            x[k] -= (off + depth) * nx
+            z[k] -= (off + depth) * nz
+        elif move == 1:  # a speed at the limit, a hair either side
+            u[k] = limit * (1 + rng.choice([-1e-15, 0.0, 1e-15]))
+            w[k] = 0.0
+        elif move == 2:
+            u[k], w[k] = rng.normal(0, limit, 2)
+        elif move == 3:
+            z[k] = 2.0 * flume.z_top + rng.choice([-1e-12, 0.0, 1e-12])
+        elif move == 4:
+            x[k] = -flume.dr + rng.choice([-1e-15, 0.0, 1e-15])
+        else:
+            rho[int(rng.integers(s.x.size))] = rng.choice([np.nan, np.inf, 1000.0])
+        named = diagnostics.blow_up_check(x, z, u, w, p, s.kind, flume, limit, rho=rho)
+        sound = diagnostics._sound(x, z, u, w, p, rho, s.kind, planes, -0.5 * flume.dr,
+                                   2.0 * flume.z_top, flume.x_end + flume.dr, -flume.dr, limit)
+        # the named checks alone, as blow_up_check runs them when the pass fails
+        detailed = _named_checks_only(x, z, u, w, p, s.kind, flume, limit, rho)
+        assert sound == (detailed is None), (trial, detailed)
+        assert named == detailed
+        verdicts.append(sound)
+    assert 0 < sum(verdicts) < len(verdicts)  # both verdicts were reached
+
+
+def _named_checks_only(x, z, u, w, p, kind, flume, limit, rho):
+    from unittest import mock
+
+    from isph import diagnostics
+
+    with mock.patch.object(diagnostics, "_sound", lambda *a: False):
+        return diagnostics.blow_up_check(x, z, u, w, p, kind, flume, limit, rho=rho)

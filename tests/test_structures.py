@@ -52,3 +52,48 @@ def test_flume_layout_rule():
     assert flume.x_toe == pytest.approx(2 * tail, abs=2 * sc.dr)
     prop = build_flume(scene(structure="none", wave={"amplitude": 0.06}, t_end=1.0))
     assert prop.x_toe == pytest.approx(2 * tail + theory.celerity(0.06, 0.2) * 1.0, abs=2 * sc.dr)
+
+
+def _keep_inside_numpy(flume, x, z, u, w, movable, left_x, left_u):
+    """The guard as it was first written, face by face over arrays: the reference for the
+    compiled loop, which must give its very bits."""
+    count = np.zeros(x.shape, dtype=bool)
+    planes = flume.half_planes(left_x)
+    for ((px, pz), (nx, nz)), face_u in zip(planes, [left_u] + [0.0] * (len(planes) - 1)):
+        d = nx * (x - px) + nz * (z - pz)
+        out = movable & (d < 0.0)
+        count |= out
+        x[out] -= d[out] * nx
+        z[out] -= d[out] * nz
+        vn = (u[out] - face_u) * nx + w[out] * nz
+        into = np.minimum(vn, 0.0)
+        u[out] -= into * nx
+        w[out] -= into * nz
+    return int(count.sum())
+
+
+@pytest.mark.parametrize("structure", ["1:1", "vertical", "none"])
+def test_no_penetration_guard_puts_particles_back_as_the_array_form(rng, structure):
+    """Flume.keep_inside on particles scattered across every face (behind the bed, the end
+    walls, the slope and a moving paddle), moving into and out of them: the same positions,
+    velocities and count as the face-by-face array form, bit for bit; all then inside."""
+    from isph import scene_from_dict
+
+    flume = build_flume(scene_from_dict({"dr": 0.02, "depth": 0.2, "wave": {"amplitude": 0.06},
+                                         "structure": structure, "t_end": 1.0, "dt": 0.001}))
+    n = 4000
+    x = rng.uniform(-0.1, flume.x_end + 0.1, n)
+    z = rng.uniform(-0.1, flume.z_top, n)
+    u, w = rng.normal(0, 1, n), rng.normal(0, 1, n)
+    movable = rng.random(n) < 0.9
+    for left_x, left_u in ((0.0, 0.0), (0.05, 0.4)):
+        got = [a.copy() for a in (x, z, u, w)]
+        ref = [a.copy() for a in (x, z, u, w)]
+        n_got = flume.keep_inside(*got, movable, left_x, left_u)
+        n_ref = _keep_inside_numpy(flume, *ref, movable, left_x, left_u)
+        assert n_got == n_ref > 100
+        for a, b in zip(got, ref):
+            assert np.array_equal(a, b)
+        d = np.min([nx * (got[0] - px) + nz * (got[1] - pz)
+                    for (px, pz), (nx, nz) in flume.half_planes(left_x)], axis=0)
+        assert (d[movable] >= -1e-12).all()
