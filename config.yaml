@@ -12,7 +12,8 @@ scene_defaults:
 # receded_fraction: 0.8 once both are below 0.8 of their peaks: 10 % less run-up time, every
 # maximum the same (a stop cannot move a maximum reached before it). In 69 series (these 21 and
 # 48 ensemble members) the two measures never both fell below 0.906 of their peaks before
-# either rose higher (README, "What each saving does"). paddle_tail: the left end
+# either rose higher (benchmarks/receded_fraction.py; README, "What each saving does").
+# paddle_tail: the left end
 # wall is a piston paddle (scene key wave.paddle) and the crest starts where eta is 0.5 a at
 # it, instead of a fixed wall where eta is 0.01 a: 29-33 % fewer particles (23-28 % at 0.3 a),
 # no run-up moved beyond the ensemble spread (benchmarks/paddle_ensembles.py for the paddle at
