@@ -1,16 +1,19 @@
 """Only what a scene needs: what each saving costs in run-up, and what it saves in work.
 
-Variants of the study's run-up scenes (Table 2 tests, dr = 0.02 m, dt = 0.001 s), each against
-the base (1 % tail, run to t_end: auto, nu = 1e-6 m2/s):
+Variants of the study's run-up scenes (Table 2 tests, dr = 0.02 m, dt = 0.001 s) in the flume
+rule's fixed-wall flume at the library's PPE tolerance (the study's scenes without the Table 2
+savings, isph.study.without_table2_savings), each against the base (1 % tail, run to
+t_end: auto, nu = 1e-6 m2/s):
 
 - ``tail 2 %`` and ``tail 5 %``: the flume rule's tail at 2 % or 5 % of a (a shorter flume,
   fewer particles and an earlier arrival);
 - ``stop: receded``: the run ends once both run-up measures have peaked and fallen below half
-  their peak;
+  their peak, and ``stop: receded at 0.8`` below 0.8 of it (the Table 2 study's
+  ``runup.receded_fraction``);
 - ``inviscid``: viscosity 0 (the viscous term is skipped), which also says how much the
   paper's nu = 1e-6 m2/s moves the run-up.
 
-    python benchmarks/savings.py [--tests 3 4 21] [--out FILE]
+    python benchmarks/savings.py [--tests 3 4 21] [--variants ...] [--out FILE]
 
 Prints particles, steps, particle-steps, wall time and both run-ups with their change.
 """
@@ -25,13 +28,15 @@ from isph import run_scene
 from isph.study import runup_scene, without_table2_savings
 
 ROOT = Path(__file__).resolve().parents[1]
-VARIANTS = {
+VARIANTS = {  # (config runup keys, scene keys), each over the base's
     "base": ({}, {}),
     "tail 2 %": ({"tail": 0.02}, {}),
     "tail 5 %": ({"tail": 0.05}, {}),
     "stop: receded": ({"stop": "receded"}, {}),
+    "stop: receded at 0.8": ({"stop": "receded", "receded_fraction": 0.8}, {}),
     "inviscid": ({}, {"viscosity": 0.0}),
 }
+BASE = {"stop": "t_end"}  # whatever config runup says: the base runs to t_end: auto
 
 
 def main():
@@ -51,7 +56,7 @@ def main():
             runup_keys, scene_keys = VARIANTS[name]
             # the fixed wall, of which the tail rule is a saving (the paddle: paddle_ensembles.py)
             sc = runup_scene(cases[test],
-                             dict(without_table2_savings(cfg["runup"]), **runup_keys),
+                             {**without_table2_savings(cfg["runup"]), **BASE, **runup_keys},
                              cfg.get("scene_defaults"))
             sc.update(scene_keys)
             ds = run_scene(sc, threads=1)
