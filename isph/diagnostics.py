@@ -330,8 +330,9 @@ def fluid_budget(z, u, w, rho, kind, mass, gravity) -> FluidBudget:
 @exact
 def _sound(x, z, u, w, p, rho, kind, planes, inside, z_high, x_high, low, speed_limit):
     """True when every check of :func:`blow_up_check` passes, in one pass and with its very
-    arithmetic (each face's n . (r - r0) as written, hypot for the speed); ``planes`` holds a
-    face's (px, pz, nx, nz) per row, ``inside`` the depth behind a face allowed (< 0)."""
+    arithmetic (each face's n . (r - r0) as written, hypot for the speed); ``planes`` is
+    :meth:`isph.scenes.Flume.face_table` (its velocity column unused), ``inside`` the depth
+    behind a face allowed (< 0)."""
     for i in range(x.shape[0]):
         if not (math.isfinite(x[i]) and math.isfinite(z[i]) and math.isfinite(u[i])
                 and math.isfinite(w[i]) and math.isfinite(p[i]) and math.isfinite(rho[i])):
@@ -355,9 +356,9 @@ def blow_up_check(x, z, u, w, p, kind, flume, speed_limit, rho=None):
     face), below the bed, above twice the height of the flume or beyond its ends; no fluid
     speed above ``speed_limit`` [m/s]. A sound state is passed in one compiled pass; the
     checks below, which name what failed, run only when it is not."""
-    planes = np.array([(px, pz, nx, nz) for (px, pz), (nx, nz) in flume.half_planes()])
-    if _sound(x, z, u, w, p, p if rho is None else rho, kind, planes, -0.5 * flume.dr,
-              2.0 * flume.z_top, flume.x_end + flume.dr, -flume.dr, float(speed_limit)):
+    if _sound(x, z, u, w, p, p if rho is None else rho, kind, flume.face_table(),
+              -0.5 * flume.dr, 2.0 * flume.z_top, flume.x_end + flume.dr, -flume.dr,
+              float(speed_limit)):
         return None
     arrays = (("x", x), ("z", z), ("u", u), ("w", w), ("p", p))
     if rho is not None:

@@ -34,9 +34,9 @@ SLOPE_ANGLE = {"1:1": math.atan(1.0), "2:1": math.atan(2.0), "4:1": math.atan(4.
 
 @exact
 def _put_back(x, z, u, w, movable, faces):
-    """:meth:`Flume.keep_inside` for the faces (px, pz, nx, nz, face velocity u), one row each
-    and taken in order: a particle with n . (r - r0) < 0 is moved along n onto the face and
-    loses its velocity into it, relative to the face. Returns how many were moved."""
+    """:meth:`Flume.keep_inside` for the faces of :meth:`Flume.face_table`, taken in order: a
+    particle with n . (r - r0) < 0 is moved along n onto the face and loses its velocity into
+    it, relative to the face. Returns how many were moved."""
     count = 0
     for i in range(x.shape[0]):
         if not movable[i]:
@@ -84,6 +84,13 @@ class Flume:
             planes.append(((self.x_toe, 0.0), (-math.sin(self.theta), math.cos(self.theta))))
         return planes
 
+    def face_table(self, left_x=0.0, left_u=0.0):
+        """The faces of :meth:`half_planes` as rows (px, pz, nx, nz, u) for compiled loops: a
+        point on the face [m], its inward normal and the face's velocity along x [m/s] (the
+        left end wall's ``left_u``, a paddle's; the other faces are fixed)."""
+        return np.array([(px, pz, nx, nz, left_u if k == 0 else 0.0)
+                         for k, ((px, pz), (nx, nz)) in enumerate(self.half_planes(left_x))])
+
     def signed_distance(self, x, z):
         """Distance from the nearest face [m], positive on the fluid side (exact inside the
         flume, whose fluid region is convex)."""
@@ -100,10 +107,7 @@ class Flume:
         of a thin film slipping through the wall line, not part of the paper's scheme. The
         left end wall may be a paddle: its face at ``left_x`` [m], moving at ``left_u`` [m/s]
         (the velocity into it is then taken relative to it)."""
-        planes = self.half_planes(left_x)
-        face_us = [left_u] + [0.0] * (len(planes) - 1)  # the left end wall comes first
-        table = np.array([(px, pz, nx, nz, fu) for ((px, pz), (nx, nz)), fu in zip(planes, face_us)])
-        return int(_put_back(x, z, u, w, movable, table))
+        return int(_put_back(x, z, u, w, movable, self.face_table(left_x, left_u)))
 
     def polyline_distance(self, x, z):
         """Unsigned distance from the face polyline [m]."""

@@ -72,7 +72,7 @@ def test_compiled_pass_decides_as_the_named_checks(rng):
     s, flume = sim.state, sim.flume
     fluid = np.flatnonzero(s.kind == 0)
     limit = sim.speed_limit
-    planes = np.array([(px, pz, nx, nz) for (px, pz), (nx, nz) in flume.half_planes()])
+    planes = flume.face_table()
     verdicts = []
     for trial in range(300):
         x, z, u, w, p, rho = (a.copy() for a in (s.x, s.z, s.u, s.w, s.p, s.rho))
