@@ -36,10 +36,19 @@ def amplitude_of(path: str, amplitudes: dict) -> float:
     return amplitudes[int(re.search(r"test(\d+)", Path(path).name).group(1))]
 
 
+def peak_so_far(s):
+    """The largest value up to each output (NaN outputs count as none)."""
+    return np.fmax.accumulate(np.nan_to_num(s, nan=-np.inf))
+
+
+def peak_after(s):
+    """The largest value after each output (-inf after the last)."""
+    return np.append(peak_so_far(s[::-1])[::-1][1:], -np.inf)
+
+
 def stop_index(g, p, a, fraction):
     """First output at which both measures are below ``fraction`` of their peaks (None)."""
-    pg = np.fmax.accumulate(np.nan_to_num(g, nan=-np.inf))
-    pp = np.fmax.accumulate(np.nan_to_num(p, nan=-np.inf))
+    pg, pp = peak_so_far(g), peak_so_far(p)
     hit = (pg >= a) & (pp >= a) & (g < fraction * pg) & (p < fraction * pp)
     k = np.flatnonzero(hit)
     return int(k[0]) if k.size else None
@@ -48,11 +57,8 @@ def stop_index(g, p, a, fraction):
 def false_stop_fraction(g, p, a):
     """The largest fraction at which the stop fires before a later, higher maximum (1: none
     below 1)."""
-    pg = np.fmax.accumulate(np.nan_to_num(g, nan=-np.inf))
-    pp = np.fmax.accumulate(np.nan_to_num(p, nan=-np.inf))
-    later_g = np.append(np.fmax.accumulate(np.nan_to_num(g, nan=-np.inf)[::-1])[::-1][1:], -np.inf)
-    later_p = np.append(np.fmax.accumulate(np.nan_to_num(p, nan=-np.inf)[::-1])[::-1][1:], -np.inf)
-    risky = (pg >= a) & (pp >= a) & ((later_g > pg) | (later_p > pp))
+    pg, pp = peak_so_far(g), peak_so_far(p)
+    risky = (pg >= a) & (pp >= a) & ((peak_after(g) > pg) | (peak_after(p) > pp))
     if not risky.any():
         return 1.0
     return float(np.min(np.maximum(g[risky] / pg[risky], p[risky] / pp[risky])))

@@ -120,6 +120,9 @@ STEPS = {f"{dt:g}": dt for dt in config["timestep"]["steps"]}
 # A time-step run that is a convergence run (the same scene but for its name and snapshots) is
 # made once, by convergence_run with the time-step study's snapshots, and read from there.
 _AS_CONVERGENCE = timesteps_run_as_convergence(config)
+# The scene of each convergence run, made once (each is validated several times to find the
+# shared run) and read by the rule's params, priority and resources.
+CONVERGENCE_RUNS = {key: convergence_run_scene(dr, config) for key, dr in SPACINGS.items()}
 TIMESTEP_FILES = [f"results/runs/convergence/dr{_AS_CONVERGENCE[dt]:g}.nc" if dt in _AS_CONVERGENCE
                   else f"results/runs/timestep/dt{key}.nc" for key, dt in STEPS.items()]
 FIGURES = list(FIGURE_SOURCES)  # each figure and the gathered file it is drawn from

@@ -32,14 +32,14 @@ rule convergence_run:
     output:
         "results/runs/convergence/dr{dr}.nc",
     params:
-        scene=lambda w: convergence_run_scene(SPACINGS[w.dr], config),
+        scene=lambda w: CONVERGENCE_RUNS[w.dr],
         solver=SOLVER,
     threads: 1
-    priority: lambda w: work_priority(convergence_run_scene(SPACINGS[w.dr], config))
+    priority: lambda w: work_priority(CONVERGENCE_RUNS[w.dr])
     resources:
-        mem_mb=lambda w: mem_mb(convergence_run_scene(SPACINGS[w.dr], config)),
+        mem_mb=lambda w: mem_mb(CONVERGENCE_RUNS[w.dr]),
         runtime=lambda w: runtime_min(
-            convergence_run_scene(SPACINGS[w.dr], config)
+            CONVERGENCE_RUNS[w.dr]
         ),
     conda:
         "../envs/isph.yaml"
