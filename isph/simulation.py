@@ -473,14 +473,30 @@ def run_to_file(scene, path, threads: int | None = None, log=sys.stderr,
     :class:`RestartError`, or with ``stale_restart="discard"`` (the study, whose scene changed
     with its config) is removed with a note in ``log``. ``progress``: None for a line every
     10 s to ``log``, False for none; ``prefix`` starts every line written to ``log``."""
-    from .io import check_output_path, write_netcdf
-    from .resources import guard
+    from .io import check_output_path
 
     if not isinstance(scene, Scene):
         scene = scene_from_dict(scene)
     check_output_path(path)
-    log.write(prefix + guard(scene) + "\n")
     rpath = restart_path(path)
+    checkpoint = Checkpoint(rpath, checkpoint_every) if checkpoint_every else None
+    # a time limit's SIGTERM: checkpoint, then stop; caught from before the estimate is
+    # printed, so that a signal after that line never kills the run unrecorded
+    restore = _stop_on_sigterm(checkpoint)
+    try:
+        return _run_to_file(scene, path, rpath, checkpoint, threads, log, progress, resume,
+                            stale_restart, prefix)
+    finally:
+        restore()
+
+
+def _run_to_file(scene, path, rpath, checkpoint, threads, log, progress, resume, stale_restart,
+                 prefix):
+    """:func:`run_to_file` once its SIGTERM handler is in place."""
+    from .io import write_netcdf
+    from .resources import guard
+
+    log.write(prefix + guard(scene) + "\n")
     for name in (Path(path).name, rpath.name):  # temporary files of a write that was killed
         for stale in Path(path).parent.glob(f".{name}.*.part"):
             stale.unlink(missing_ok=True)
@@ -495,10 +511,8 @@ def run_to_file(scene, path, threads: int | None = None, log=sys.stderr,
             rpath.unlink(missing_ok=True)
         if restart is not None:
             log.write(f"{prefix}resuming from {rpath} at t = {restart['t']:.6g} s, step {restart['n']}\n")
-    checkpoint = Checkpoint(rpath, checkpoint_every) if checkpoint_every else None
     if progress is None:
         progress = Progress(scene.t_end, stream=log, every=10.0)
-    restore = _stop_on_sigterm(checkpoint)  # a time limit's SIGTERM: checkpoint, then stop
     try:
         ds = run_scene(scene, threads=threads, progress=progress, checkpoint=checkpoint,
                        restart=restart)
@@ -506,8 +520,6 @@ def run_to_file(scene, path, threads: int | None = None, log=sys.stderr,
         log.write(f"{prefix}{stop}\n")
         log.flush()
         raise
-    finally:
-        restore()
     write_netcdf(ds, path)
     if checkpoint is not None or restart is not None:
         rpath.unlink(missing_ok=True)  # the output is complete: nothing left to resume
