@@ -112,7 +112,7 @@ def _gs_blocks(indptr, cols, vals, inv_diag, b, x, forward):
 def _vcycle_gs(a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0, x0, a_ptr, a_cols, a_vals, a_ip, a_d,
                inv_diag, v_off, p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr, r_cols, r_vals, r_ip,
                r_d, coarse_inv, n_levels, xs, bs, ts):
-    """ppe._vcycle with one block Gauss-Seidel sweep before and after the correction."""
+    """ppe._team_vcycle (one thread) with one block Gauss-Seidel sweep before and after the correction."""
     for lev in range(n_levels - 1):
         ptr, cl, vl, dg, b, x = ppe._level_system(lev, a0_ptr, a0_cols, a0_vals, a0_inv_diag,
                                                   b0, x0, a_ptr, a_cols, a_vals, a_ip, a_d,
@@ -120,11 +120,11 @@ def _vcycle_gs(a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0, x0, a_ptr, a_cols, a_v
         t = ts[v_off[lev]:v_off[lev + 1]]
         x[:] = 0.0
         _gs_blocks(ptr, cl, vl, dg, b, x, True)
-        ppe._residual(ptr, cl, vl, x, b, t, False)
+        ppe._residual(ptr, cl, vl, x, b, t)
         rp, ro = ppe._level(r_ptr, r_ip, r_d, lev)
         nr = rp.shape[0] - 1
         ppe._matvec(rp, r_cols[ro:ro + rp[nr]], r_vals[ro:ro + rp[nr]], t,
-                    bs[v_off[lev + 1]:v_off[lev + 2]], False)
+                    bs[v_off[lev + 1]:v_off[lev + 2]])
     last = n_levels - 1
     bc, xc = bs[v_off[last]:v_off[last + 1]], xs[v_off[last]:v_off[last + 1]]
     for i in range(bc.shape[0]):
@@ -140,7 +140,7 @@ def _vcycle_gs(a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0, x0, a_ptr, a_cols, a_v
         pp, po = ppe._level(p_ptr, p_ip, p_d, lev)
         npr = pp.shape[0] - 1
         ppe._matvec(pp, p_cols[po:po + pp[npr]], p_vals[po:po + pp[npr]],
-                    xs[v_off[lev + 1]:v_off[lev + 2]], t, False)
+                    xs[v_off[lev + 1]:v_off[lev + 2]], t)
         for i in range(x.shape[0]):
             x[i] += t[i]
         _gs_blocks(ptr, cl, vl, dg, b, x, False)
@@ -155,32 +155,37 @@ def _precondition(gs, indptr, cols, vals, inv_diag, b, x, a_ptr, a_cols, a_vals,
                    lev_inv_diag, v_off, p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr, r_cols, r_vals,
                    r_ip, r_d, coarse_inv, n_levels, xs, bs, ts)
     else:
-        ppe._vcycle(indptr, cols, vals, inv_diag, b, x, a_ptr, a_cols, a_vals, a_ip, a_d,
-                    lev_inv_diag, v_off, p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr, r_cols,
-                    r_vals, r_ip, r_d, coarse_inv, n_levels, xs, bs, ts, ppe.PRE_SWEEPS,
-                    ppe.POST_SWEEPS, ppe.OMEGA, False)
+        bounds = np.zeros((n_levels, 2), dtype=np.int64)   # a team of one
+        bounds[0, 1] = b.shape[0]
+        for lev in range(1, n_levels):
+            bounds[lev, 1] = v_off[lev + 1] - v_off[lev]
+        ppe._team_vcycle(0, 1, bounds, np.zeros(1, dtype=np.int64), 0, indptr, cols, vals,
+                         inv_diag, b, x, a_ptr, a_cols, a_vals, a_ip, a_d, lev_inv_diag, v_off,
+                         p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr, r_cols, r_vals, r_ip, r_d,
+                         coarse_inv, n_levels, xs, bs, ts, ppe.PRE_SWEEPS, ppe.POST_SWEEPS,
+                         ppe.OMEGA)
 
 
 @serial
 def _bicgstab_gs(indptr, cols, vals, inv_diag, b, x, rtol, max_iter, a_ptr, a_cols, a_vals,
                  a_ip, a_d, lev_inv_diag, v_off, p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr,
                  r_cols, r_vals, r_ip, r_d, coarse_inv, n_levels):
-    """BiCGSTAB as ppe._bicgstab, with the block Gauss-Seidel V-cycle; returns (V-cycles,
+    """BiCGSTAB as ppe._team_bicgstab, with the block Gauss-Seidel V-cycle; returns (V-cycles,
     relative residual)."""
     n = b.shape[0]
     part = ppe._block_room(n)
-    bnorm = math.sqrt(ppe._dot(b, b, part, False))
+    bnorm = math.sqrt(ppe._dot(b, b, part))
     nv = v_off[n_levels]
     xs, bs, ts = np.zeros(nv), np.zeros(nv), np.zeros(nv)
     r = np.empty(n)
-    ppe._residual(indptr, cols, vals, x, b, r, False)
+    ppe._residual(indptr, cols, vals, x, b, r)
     rhat = r.copy()
     p, v = np.zeros(n), np.zeros(n)
     phat, shat, s, t = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     rho = alpha = omega = 1.0
     cycles = 0
     while cycles < 2 * max_iter:
-        rho_new = ppe._dot(rhat, r, part, False)
+        rho_new = ppe._dot(rhat, r, part)
         beta = (rho_new / rho) * (alpha / omega)
         rho = rho_new
         for i in range(n):
@@ -189,11 +194,11 @@ def _bicgstab_gs(indptr, cols, vals, inv_diag, b, x, rtol, max_iter, a_ptr, a_co
                       a_d, lev_inv_diag, v_off, p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr, r_cols,
                       r_vals, r_ip, r_d, coarse_inv, n_levels, xs, bs, ts)
         cycles += 1
-        ppe._matvec(indptr, cols, vals, phat, v, False)
-        alpha = rho / ppe._dot(rhat, v, part, False)
+        ppe._matvec(indptr, cols, vals, phat, v)
+        alpha = rho / ppe._dot(rhat, v, part)
         for i in range(n):
             s[i] = r[i] - alpha * v[i]
-        if math.sqrt(ppe._dot(s, s, part, False)) <= rtol * bnorm:
+        if math.sqrt(ppe._dot(s, s, part)) <= rtol * bnorm:
             for i in range(n):
                 x[i] += alpha * phat[i]
             break
@@ -201,16 +206,16 @@ def _bicgstab_gs(indptr, cols, vals, inv_diag, b, x, rtol, max_iter, a_ptr, a_co
                       a_d, lev_inv_diag, v_off, p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr, r_cols,
                       r_vals, r_ip, r_d, coarse_inv, n_levels, xs, bs, ts)
         cycles += 1
-        ppe._matvec(indptr, cols, vals, shat, t, False)
-        tt = ppe._dot(t, t, part, False)
-        omega = ppe._dot(t, s, part, False) / tt
+        ppe._matvec(indptr, cols, vals, shat, t)
+        tt = ppe._dot(t, t, part)
+        omega = ppe._dot(t, s, part) / tt
         for i in range(n):
             x[i] += alpha * phat[i] + omega * shat[i]
             r[i] = s[i] - omega * t[i]
-        if math.sqrt(ppe._dot(r, r, part, False)) <= rtol * bnorm:
+        if math.sqrt(ppe._dot(r, r, part)) <= rtol * bnorm:
             break
-    ppe._residual(indptr, cols, vals, x, b, r, False)
-    return cycles, math.sqrt(ppe._dot(r, r, part, False)) / bnorm
+    ppe._residual(indptr, cols, vals, x, b, r)
+    return cycles, math.sqrt(ppe._dot(r, r, part)) / bnorm
 
 
 @serial
@@ -221,7 +226,7 @@ def _gmres(indptr, cols, vals, inv_diag, b, x, rtol, max_iter, restart, a_ptr, a
     returns (V-cycles, relative residual)."""
     n = b.shape[0]
     part = ppe._block_room(n)
-    bnorm = math.sqrt(ppe._dot(b, b, part, False))
+    bnorm = math.sqrt(ppe._dot(b, b, part))
     nv = v_off[n_levels]
     xs, bs, ts = np.zeros(nv), np.zeros(nv), np.zeros(nv)
     m = restart
@@ -231,8 +236,8 @@ def _gmres(indptr, cols, vals, inv_diag, b, x, rtol, max_iter, restart, a_ptr, a
     r, w = np.empty(n), np.empty(n)
     cycles = 0
     while True:
-        ppe._residual(indptr, cols, vals, x, b, r, False)
-        beta = math.sqrt(ppe._dot(r, r, part, False))
+        ppe._residual(indptr, cols, vals, x, b, r)
+        beta = math.sqrt(ppe._dot(r, r, part))
         if beta <= rtol * bnorm or cycles >= max_iter:
             return cycles, beta / bnorm
         for i in range(n):
@@ -246,13 +251,13 @@ def _gmres(indptr, cols, vals, inv_diag, b, x, rtol, max_iter, restart, a_ptr, a
                           p_d, r_ptr, r_cols, r_vals, r_ip, r_d, coarse_inv, n_levels, xs, bs,
                           ts)
             cycles += 1
-            ppe._matvec(indptr, cols, vals, z[k], w, False)
+            ppe._matvec(indptr, cols, vals, z[k], w)
             for j in range(k + 1):
-                hj = ppe._dot(w, basis[j], part, False)
+                hj = ppe._dot(w, basis[j], part)
                 hess[j, k] = hj
                 for i in range(n):
                     w[i] -= hj * basis[j, i]
-            hn = math.sqrt(ppe._dot(w, w, part, False))
+            hn = math.sqrt(ppe._dot(w, w, part))
             hess[k + 1, k] = hn
             if hn > 0.0:
                 for i in range(n):

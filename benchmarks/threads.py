@@ -9,10 +9,10 @@
 Each figure is the wall time of a whole `python -m isph run` process (compile or cache load
 included, as a user sees it), the median of ``--repeats`` rounds, in one sitting.
 
-``--latency`` prints instead what one parallel region costs (a launch of the package's block
-dot product, each thread count and waiting policy in a process of its own) and how many
-regions a step of the big run enters (counted from its AMG hierarchy's level sizes and its PPE
-iterations), which together bound what a second thread can give.
+``--latency`` prints instead what one parallel region costs (a launch of a block dot product,
+each thread count and waiting policy in a process of its own) and how many regions a step of
+the big run enters (one for each PPE solve, whose team meets at barriers inside it, and those
+of the other stages), which together bound what waking the second thread costs.
 
 ``--spin N ...`` repeats the table with libgomp's ``GOMP_SPINCOUNT=N`` in the runs'
 environment (0 is the package's default, passive waiting: a thread that finds no work sleeps
@@ -85,26 +85,45 @@ RUNS = [("big, 1 thread", "big", {"threads": 1}),
 LAUNCH_ROWS = (4096, 12000, 38000)
 
 
+def _block_sums():
+    """A parallel region as small as the PPE solve's smallest stage (one multiply-add a row,
+    in blocks of isph.ppe._BLOCK), compiled on first use."""
+    from isph import ppe
+    from isph._jit import parallel, prange
+
+    @parallel
+    def sums(a, b, part):
+        for blk in prange(part.shape[0]):
+            s = 0.0
+            for i in range(blk * ppe._BLOCK, min(a.shape[0], (blk + 1) * ppe._BLOCK)):
+                s += a[i] * b[i]
+            part[blk] = s
+
+    return sums
+
+
 def launch_cost():
-    """(rows, threads, microseconds per launch) of ``isph.ppe._block_sums_p``, the smallest
-    parallel region of the PPE solve (one multiply-add a row), on 1 and 2 threads; run in a
-    child process whose environment sets the waiting policy."""
+    """(rows, threads, microseconds per launch) of a region as small as the smallest stage of
+    the PPE solve (one multiply-add a row), on 1 and 2 threads; run in a child process whose
+    environment sets the waiting policy. (The solve now runs in one region of its own, its
+    stages meeting at barriers: this is the cost it saves on each stage.)"""
     import numpy as np
 
     from isph import ppe
     from isph._jit import set_threads
 
+    sums = _block_sums()
     out = []
     for n in LAUNCH_ROWS:
         a = np.ones(n)
         part = np.empty((n + ppe._BLOCK - 1) // ppe._BLOCK)
         for threads in (1, 2):
             set_threads(threads)
-            ppe._block_sums_p(a, a, part)
+            sums(a, a, part)
             reps = 2000
             t0 = time.perf_counter()
             for _ in range(reps):
-                ppe._block_sums_p(a, a, part)
+                sums(a, a, part)
             out.append((n, threads, (time.perf_counter() - t0) / reps * 1e6))
     return out
 
@@ -117,14 +136,14 @@ OTHER_REGIONS = {"neighbour list (fill, compact)": 2, "kernel sums at r^n and r*
 
 
 def regions_per_step(steps=20):
-    """Parallel regions one step of the big run enters on two threads: the PPE solve's (from
-    the level sizes of the run's AMG hierarchy and its mean iterations over ``steps`` steps)
-    and the other stages' (OTHER_REGIONS). Returns (solve, other, iterations, level sizes)."""
+    """Parallel regions one step of the big run enters on two threads: the PPE solve's (one a
+    solve, its team meeting at barriers inside) and the other stages' (OTHER_REGIONS).
+    Returns (solve, other, iterations, level sizes)."""
     import numpy as np
 
     from isph import scene_from_dict
     from isph._jit import set_threads
-    from isph.ppe import DOT_PARALLEL_ROWS, PARALLEL_ROWS
+    from isph.ppe import TEAM_ROWS
     from isph.simulation import Simulation
     from isph.step import advance
     from isph.study import convergence_scene
@@ -137,16 +156,7 @@ def regions_per_step(steps=20):
            for _ in range(steps)]
     h = sim.work.ppe.hierarchy
     sizes = np.diff(h.v_off).tolist()
-    par = [n > PARALLEL_ROWS for n in sizes]
-    vcycle = 0
-    for lev in range(h.n_levels - 1):
-        vcycle += par[lev] + par[lev + 1]   # residual, restriction
-        vcycle += par[lev] + par[lev]       # prolongation, the sweep after it
-    dots = sizes[0] > DOT_PARALLEL_ROWS
-    per_iteration = 2 * vcycle + 2 * par[0] + 6 * dots  # two cycles, two products, six dots
-    # and once a solve: ||b||, the first residual and its norm, the true residual and its norm
-    solve = float(np.mean(its)) * per_iteration + 2 * par[0] + 3 * dots
-    return solve, sum(OTHER_REGIONS.values()), float(np.mean(its)), sizes
+    return float(sizes[0] >= TEAM_ROWS), sum(OTHER_REGIONS.values()), float(np.mean(its)), sizes
 
 
 def latency(args):

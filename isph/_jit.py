@@ -20,6 +20,7 @@ prange = numba.prange
 # IEEE arithmetic without fastmath: each operation rounded as written, so that a loop gives
 # the same bits as the numpy expression it replaces (the step's state updates)
 exact = numba.njit(cache=True, error_model="numpy")
+exact_parallel = numba.njit(cache=True, error_model="numpy", parallel=True)
 
 
 # Below this many particles a second thread gains little (the parallel regions are short), and

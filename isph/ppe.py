@@ -25,8 +25,10 @@ dominant rows) but not symmetric, because the dummy mapping adds wall columns to
 only. It is solved by BiCGSTAB written in Numba, preconditioned by one V-cycle of classical
 (Ruge-Stueben) algebraic multigrid: pyamg builds the hierarchy (coarse grids, interpolation),
 and the cycle runs here, with two damped-Jacobi sweeps on each level and a dense inverse on the
-coarsest. Jacobi keeps every stage a parallel gather, so the cycle uses all threads and gives
-the same bits on any thread count (dot products are summed in fixed blocks). The iteration
+coarsest. Jacobi keeps every stage a parallel gather. On more than one thread the threads
+solve as a team in one parallel region, meeting at barriers, and give the same bits as one
+thread: the solve is compiled without fastmath and its dot products are summed in fixed
+blocks. The iteration
 count does not grow as dr shrinks (about 3-5 at a relative residual of 1e-6 from dr = 0.02 to
 0.005 m, against 120-300 for Jacobi alone).
 
@@ -42,7 +44,8 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from ._jit import parallel, prange, serial
+from ._jit import exact, exact_parallel, parallel, prange, serial
+from ._sync import barrier, counter
 from .kernels import kernel_w
 from .operators import DUMMY, FLUID
 
@@ -210,24 +213,16 @@ def assemble(kind, parent, prescribed, start, index, coeff, rho0, rho_star, dt, 
 
 
 # ------------------------------------------------------------------------------------------
-# Parallel, deterministic building blocks
+# Building blocks of the solve
+#
+# The solve is compiled without fastmath (``exact``): each sum is added in the order written
+# and nothing is contracted or reassociated, so a row or a block sum has the same bits whatever
+# loop, thread or vector lane computes it. (With fastmath, the same source compiled into two
+# loops gave different roundings in a few rows: the compiler may reassociate each copy its own
+# way.) This is what makes the team solve below give the one-thread bits on any thread count.
 
 
-# Each kernel has a parallel and a serial body with the same arithmetic; a parallel launch costs
-# microseconds, more than the work on a small level, so the serial one runs on one thread and
-# on levels below PARALLEL_ROWS rows. The dot products sum fixed blocks in block order in both,
-# so every variant gives the same bits. Waking a passive thread costs 70-100 us on a small
-# virtual machine (benchmarks/threads_latency.txt), as much as the work of a level of about
-# 10,000 rows: at dr = 0.005 m only level 0 (36,000 rows) is split, not level 1 (8,800).
-PARALLEL_ROWS = 16384
-# A dot product is one multiply-add a row, twenty times less work than a matrix product: on
-# one thread 25 us at 38,000 rows, on two 98 us, the wake-up included. It pays to split only
-# where half its work outweighs that wake-up, from about 250,000 rows (the six a BiCGSTAB
-# iteration takes were a third of the solve's parallel regions).
-DOT_PARALLEL_ROWS = 262144
-
-
-@serial
+@exact
 def _row_product(indptr, cols, vals, x, i):
     """(A x)_i."""
     s = 0.0
@@ -236,7 +231,7 @@ def _row_product(indptr, cols, vals, x, i):
     return s
 
 
-@serial
+@exact
 def _row_residual(indptr, cols, vals, x, b, i):
     """(b - A x)_i."""
     s = b[i]
@@ -245,90 +240,47 @@ def _row_residual(indptr, cols, vals, x, b, i):
     return s
 
 
-@parallel
-def _matvec_p(indptr, cols, vals, x, out):
-    for i in prange(indptr.shape[0] - 1):
-        out[i] = _row_product(indptr, cols, vals, x, i)
-
-
-@serial
-def _matvec_s(indptr, cols, vals, x, out):
-    for i in range(indptr.shape[0] - 1):
-        out[i] = _row_product(indptr, cols, vals, x, i)
-
-
-@serial
-def _matvec(indptr, cols, vals, x, out, par):
+@exact
+def _matvec(indptr, cols, vals, x, out):
     """out = A x."""
-    if par and indptr.shape[0] > PARALLEL_ROWS:
-        _matvec_p(indptr, cols, vals, x, out)
-    else:
-        _matvec_s(indptr, cols, vals, x, out)
+    for i in range(indptr.shape[0] - 1):
+        out[i] = _row_product(indptr, cols, vals, x, i)
 
 
-@parallel
-def _residual_p(indptr, cols, vals, x, b, out):
-    for i in prange(indptr.shape[0] - 1):
-        out[i] = _row_residual(indptr, cols, vals, x, b, i)
-
-
-@serial
-def _residual_s(indptr, cols, vals, x, b, out):
+@exact
+def _residual(indptr, cols, vals, x, b, out):
+    """out = b - A x."""
     for i in range(indptr.shape[0] - 1):
         out[i] = _row_residual(indptr, cols, vals, x, b, i)
 
 
-@serial
-def _residual(indptr, cols, vals, x, b, out, par):
-    """out = b - A x."""
-    if par and indptr.shape[0] > PARALLEL_ROWS:
-        _residual_p(indptr, cols, vals, x, b, out)
-    else:
-        _residual_s(indptr, cols, vals, x, b, out)
-
-
-@serial
+@exact
 def _block_sum(a, b, blk):
+    """The sum of a_i b_i over block ``blk`` of the dot products."""
     s = 0.0
     for i in range(blk * _BLOCK, min(a.shape[0], (blk + 1) * _BLOCK)):
         s += a[i] * b[i]
     return s
 
 
-@parallel
-def _block_sums_p(a, b, part):
-    for blk in prange(part.shape[0]):
-        part[blk] = _block_sum(a, b, blk)
-
-
-@serial
-def _block_sums_s(a, b, part):
-    for blk in range(part.shape[0]):
-        part[blk] = _block_sum(a, b, blk)
-
-
-@serial
-def _dot(a, b, part, par):
-    """a . b, summed in fixed blocks (the same bits on any thread count); ``part`` is room
-    for the block sums (at least len(a) / _BLOCK, rounded up)."""
-    part = part[:(a.shape[0] + _BLOCK - 1) // _BLOCK]
-    if par and a.shape[0] > DOT_PARALLEL_ROWS:
-        _block_sums_p(a, b, part)
-    else:
-        _block_sums_s(a, b, part)
+@exact
+def _dot(a, b, part):
+    """a . b, summed in fixed blocks added in block order (the team solve's order); ``part``
+    is room for the block sums (:func:`_block_room`)."""
     total = 0.0
-    for blk in range(part.shape[0]):
+    for blk in range((a.shape[0] + _BLOCK - 1) // _BLOCK):
+        part[blk] = _block_sum(a, b, blk)
         total += part[blk]
     return total
 
 
-@serial
+@exact
 def _block_room(n):
     """Room for the block sums of :func:`_dot` over n values."""
     return np.empty(max((n + _BLOCK - 1) // _BLOCK, 1))
 
 
-@serial
+@exact
 def _inverse_diagonal(indptr, cols, vals):
     n = indptr.shape[0] - 1
     out = np.zeros(n)
@@ -339,7 +291,7 @@ def _inverse_diagonal(indptr, cols, vals):
     return out
 
 
-@serial
+@exact
 def _inverse_leading_diagonal(indptr, vals):
     """The inverse diagonal of a matrix whose rows each start with their diagonal entry, as
     :func:`assemble` writes them: the same values as :func:`_inverse_diagonal` without its
@@ -353,30 +305,21 @@ def _inverse_leading_diagonal(indptr, vals):
     return out
 
 
-@parallel
-def _jacobi_sweep_p(indptr, cols, vals, inv_diag, omega, b, x, out):
-    for i in prange(indptr.shape[0] - 1):
-        out[i] = x[i] + omega * inv_diag[i] * _row_residual(indptr, cols, vals, x, b, i)
-
-
-@serial
-def _jacobi_sweep_s(indptr, cols, vals, inv_diag, omega, b, x, out):
-    for i in range(indptr.shape[0] - 1):
-        out[i] = x[i] + omega * inv_diag[i] * _row_residual(indptr, cols, vals, x, b, i)
-
-
-@serial
-def _jacobi_sweep(indptr, cols, vals, inv_diag, omega, b, x, out, par):
-    """out = x + omega D^-1 (b - A x)."""
-    if par and indptr.shape[0] > PARALLEL_ROWS:
-        _jacobi_sweep_p(indptr, cols, vals, inv_diag, omega, b, x, out)
-    else:
-        _jacobi_sweep_s(indptr, cols, vals, inv_diag, omega, b, x, out)
-
-
 # ------------------------------------------------------------------------------------------
-# The V-cycle. Levels 1 .. L-1 of the hierarchy are flat arrays with offsets; level 0 is the
-# current matrix, passed on its own.
+# The V-cycle and BiCGSTAB, by a team of threads in one parallel region.
+#
+# Levels 1 .. L-1 of the hierarchy are flat arrays with offsets; level 0 is the current matrix,
+# passed on its own. Thread ``me`` of ``team`` owns a fixed range of rows on every level
+# (:func:`team_bounds`; on level 0 whole blocks of the dot products), computes its rows of each
+# stage, and meets the others at a barrier (:func:`isph._sync.barrier`) wherever a stage reads
+# rows another thread wrote, or writes rows another may still be reading. The scalars (dots,
+# alpha, omega, the stopping tests) are computed by every thread from the same block sums in
+# the same order, so all take the same branches. A team of one is the serial solve.
+#
+# Why one region: a region of its own for each stage (the first version of the parallel solve)
+# costs a wake-up of the sleeping second thread per stage, 70-100 us on a small virtual machine
+# (benchmarks/threads_latency.txt), as much as the work of a level of 10,000 rows, so only
+# level 0 was worth splitting. A barrier costs about 0.1 us, and every level is split.
 
 # One damped-Jacobi sweep before and one after the coarse-grid correction: the cheapest cycle
 # per unit of residual reduction of those measured (1 or 2 sweeps, omega 0.4 to 0.9).
@@ -384,14 +327,30 @@ OMEGA = 0.8        # damping of the Jacobi smoother
 PRE_SWEEPS = 1     # Jacobi sweeps before the coarse-grid correction
 POST_SWEEPS = 1    # and after it
 
+# The team solve runs from this many rows on; below, one thread (a team's hand-overs cost
+# more than half the work of a small system).
+TEAM_ROWS = 8192
 
-@serial
+
+def team_bounds(sizes, team):
+    """Rows [bounds[l, t], bounds[l, t + 1]) of each level l owned by thread t. Level 0 is
+    split at whole blocks of the dot products, so that each thread's block sums are its own."""
+    bounds = np.zeros((len(sizes), team + 1), dtype=np.int64)
+    n_blocks = (sizes[0] + _BLOCK - 1) // _BLOCK
+    for t in range(team + 1):
+        bounds[0, t] = min(sizes[0], (t * n_blocks // team) * _BLOCK)
+        for lev in range(1, len(sizes)):
+            bounds[lev, t] = t * sizes[lev] // team
+    return bounds
+
+
+@exact
 def _level(ptr_all, ip_off, d_off, level):
     """(indptr view, data offset) of ``level`` in a flattened set of CSR matrices."""
     return ptr_all[ip_off[level]:ip_off[level + 1]], d_off[level]
 
 
-@serial
+@exact
 def _level_system(lev, a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0, x0, a_ptr, a_cols, a_vals,
                   a_ip, a_d, inv_diag, v_off, xs, bs):
     """(indptr, cols, vals, inverse diagonal, right-hand side, solution) of level ``lev``:
@@ -405,39 +364,71 @@ def _level_system(lev, a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0, x0, a_ptr, a_c
             xs[lo:hi])
 
 
-@serial
-def _vcycle(a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0, x0,
-            a_ptr, a_cols, a_vals, a_ip, a_d, inv_diag, v_off,
-            p_ptr, p_cols, p_vals, p_ip, p_d,
-            r_ptr, r_cols, r_vals, r_ip, r_d,
-            coarse_inv, n_levels, xs, bs, ts, pre, post, omega, par):
-    """x0 = M^-1 b0: one V-cycle. Work vectors of level l are xs/bs/ts[v_off[l]:v_off[l+1]]."""
+@exact
+def _jacobi_rows(ptr, cols, vals, inv_diag, omega, b, x, out, lo, hi):
+    """out = x + omega D^-1 (b - A x) on rows [lo, hi): one damped-Jacobi sweep."""
+    for i in range(lo, hi):
+        out[i] = x[i] + omega * inv_diag[i] * _row_residual(ptr, cols, vals, x, b, i)
+
+
+@exact
+def _team_dot(a, b, part, lo, hi, count, passed, team):
+    """a . b as :func:`_dot`: this thread's block sums of rows [lo, hi) into ``part``, a
+    barrier, and the sum of all blocks in block order (the same total on every thread).
+    Returns (total, barriers passed)."""
+    for blk in range(lo // _BLOCK, (hi + _BLOCK - 1) // _BLOCK):
+        part[blk] = _block_sum(a, b, blk)
+    passed = barrier(count, passed, team)
+    total = 0.0
+    for blk in range((a.shape[0] + _BLOCK - 1) // _BLOCK):
+        total += part[blk]
+    return total, passed
+
+
+@exact
+def _team_vcycle(me, team, bounds, count, passed,
+                 a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0, x0,
+                 a_ptr, a_cols, a_vals, a_ip, a_d, inv_diag, v_off,
+                 p_ptr, p_cols, p_vals, p_ip, p_d,
+                 r_ptr, r_cols, r_vals, r_ip, r_d,
+                 coarse_inv, n_levels, xs, bs, ts, pre, post, omega):
+    """x0 = M^-1 b0, one V-cycle: this thread's part, with b0 complete on entry. On return
+    the rows of x0 it owns are written; the caller meets the others before it reads the rest.
+    Work vectors of level l are xs/bs/ts[v_off[l]:v_off[l+1]]. Returns the barriers passed
+    (-1: the team broke up)."""
     if n_levels == 1:
-        for i in range(b0.shape[0]):
+        for i in range(bounds[0, me], bounds[0, me + 1]):
             x0[i] = a0_inv_diag[i] * b0[i]
-        return
+        return passed
     for lev in range(n_levels - 1):
         ptr, cl, vl, dg, b, x = _level_system(lev, a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0,
                                               x0, a_ptr, a_cols, a_vals, a_ip, a_d, inv_diag,
                                               v_off, xs, bs)
         t = ts[v_off[lev]:v_off[lev + 1]]
-        for i in range(x.shape[0]):
-            x[i] = omega * dg[i] * b[i]   # first sweep from x = 0
+        lo, hi = bounds[lev, me], bounds[lev, me + 1]
+        for i in range(lo, hi):   # the first sweep, from x = 0; b's rows here are this thread's
+            x[i] = omega * dg[i] * b[i]
         for _ in range(pre - 1):
-            _jacobi_sweep(ptr, cl, vl, dg, omega, b, x, t, par)
-            x[:] = t
-        _residual(ptr, cl, vl, x, b, t, par)
+            passed = barrier(count, passed, team)
+            _jacobi_rows(ptr, cl, vl, dg, omega, b, x, t, lo, hi)
+            passed = barrier(count, passed, team)
+            x[lo:hi] = t[lo:hi]
+        passed = barrier(count, passed, team)
+        for i in range(lo, hi):
+            t[i] = _row_residual(ptr, cl, vl, x, b, i)
+        passed = barrier(count, passed, team)
         rp, ro = _level(r_ptr, r_ip, r_d, lev)
-        nr = rp.shape[0] - 1
-        _matvec(rp, r_cols[ro:ro + rp[nr]], r_vals[ro:ro + rp[nr]], t,
-                bs[v_off[lev + 1]:v_off[lev + 2]], par)
+        rc, rv = r_cols[ro:ro + rp[rp.shape[0] - 1]], r_vals[ro:ro + rp[rp.shape[0] - 1]]
+        bn = bs[v_off[lev + 1]:v_off[lev + 2]]
+        for i in range(bounds[lev + 1, me], bounds[lev + 1, me + 1]):
+            bn[i] = _row_product(rp, rc, rv, t, i)
     last = n_levels - 1
     bc = bs[v_off[last]:v_off[last + 1]]
     xc = xs[v_off[last]:v_off[last + 1]]
-    m = bc.shape[0]
-    for i in range(m):
+    passed = barrier(count, passed, team)
+    for i in range(bounds[last, me], bounds[last, me + 1]):
         s = 0.0
-        for j in range(m):
+        for j in range(bc.shape[0]):
             s += coarse_inv[i, j] * bc[j]
         xc[i] = s
     for lev in range(n_levels - 2, -1, -1):
@@ -445,91 +436,152 @@ def _vcycle(a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0, x0,
                                               x0, a_ptr, a_cols, a_vals, a_ip, a_d, inv_diag,
                                               v_off, xs, bs)
         t = ts[v_off[lev]:v_off[lev + 1]]
+        lo, hi = bounds[lev, me], bounds[lev, me + 1]
         pp, po = _level(p_ptr, p_ip, p_d, lev)
-        npr = pp.shape[0] - 1
-        _matvec(pp, p_cols[po:po + pp[npr]], p_vals[po:po + pp[npr]],
-                xs[v_off[lev + 1]:v_off[lev + 2]], t, par)
-        for i in range(x.shape[0]):
-            x[i] += t[i]
+        pc, pv = p_cols[po:po + pp[pp.shape[0] - 1]], p_vals[po:po + pp[pp.shape[0] - 1]]
+        xn = xs[v_off[lev + 1]:v_off[lev + 2]]
+        passed = barrier(count, passed, team)
+        for i in range(lo, hi):
+            x[i] += _row_product(pp, pc, pv, xn, i)
         for _ in range(post):
-            _jacobi_sweep(ptr, cl, vl, dg, omega, b, x, t, par)
-            x[:] = t
+            passed = barrier(count, passed, team)
+            _jacobi_rows(ptr, cl, vl, dg, omega, b, x, t, lo, hi)
+            passed = barrier(count, passed, team)
+            x[lo:hi] = t[lo:hi]
+    return passed
 
 
-@serial
-def _bicgstab(indptr, cols, vals, inv_diag, b, x, rtol, max_iter,
-              a_ptr, a_cols, a_vals, a_ip, a_d, lev_inv_diag, v_off,
-              p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr, r_cols, r_vals, r_ip, r_d,
-              coarse_inv, n_levels, pre, post, damping, par):
+@exact
+def _team_bicgstab(me, team, bounds, count, work, part, outcome,
+                   indptr, cols, vals, inv_diag, b, x, rtol, max_iter,
+                   a_ptr, a_cols, a_vals, a_ip, a_d, lev_inv_diag, v_off,
+                   p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr, r_cols, r_vals, r_ip, r_d,
+                   coarse_inv, n_levels, pre, post, damping):
     """Preconditioned BiCGSTAB (van der Vorst 1992) on A x = b from the guess in ``x``
-    (updated in place). Returns (iterations, relative residual ||b - A x|| / ||b||)."""
+    (updated in place): thread ``me``'s part. ``work`` holds the vectors (rows 0-7: r, rhat,
+    p, v, phat, shat, s, t; rows 8-10: the levels' xs, bs, ts), ``part`` three rotating rooms
+    for block sums (a room is written again only after two more barriers). Thread 0 writes
+    (iterations, relative residual ||b - A x|| / ||b||, 1 if the team held together) into
+    ``outcome``."""
     n = b.shape[0]
-    part = _block_room(n)
-    bnorm = math.sqrt(_dot(b, b, part, par))
-    if bnorm == 0.0:
-        x[:] = 0.0
-        return 0, 0.0
+    lo, hi = bounds[0, me], bounds[0, me + 1]
     nv = v_off[n_levels]
-    xs = np.zeros(nv)
-    bs = np.zeros(nv)
-    ts = np.zeros(nv)
-    r = np.empty(n)
-    _residual(indptr, cols, vals, x, b, r, par)
-    rnorm = math.sqrt(_dot(r, r, part, par))
-    if rnorm <= rtol * bnorm:
-        return 0, rnorm / bnorm
-    rhat = r.copy()
-    p = np.zeros(n)
-    v = np.zeros(n)
-    phat = np.empty(n)
-    shat = np.empty(n)
-    s = np.empty(n)
-    t = np.empty(n)
-    rho = 1.0
-    alpha = 1.0
-    omega = 1.0
+    r, rhat, p, v = work[0, :n], work[1, :n], work[2, :n], work[3, :n]
+    phat, shat, s, t = work[4, :n], work[5, :n], work[6, :n], work[7, :n]
+    xs, bs, ts = work[8, :nv], work[9, :nv], work[10, :nv]
+    passed = 0
+    ndot = 0
+    bb, passed = _team_dot(b, b, part[ndot % 3], lo, hi, count, passed, team)
+    ndot += 1
+    bnorm = math.sqrt(bb)
+    if bnorm == 0.0:
+        x[lo:hi] = 0.0
+        if me == 0:
+            outcome[0], outcome[1], outcome[2] = 0.0, 0.0, 1.0 if passed >= 0 else 0.0
+        return
+    for i in range(lo, hi):
+        r[i] = _row_residual(indptr, cols, vals, x, b, i)
+    rr, passed = _team_dot(r, r, part[ndot % 3], lo, hi, count, passed, team)
+    ndot += 1
     it = 0
-    while it < max_iter:
-        it += 1
-        rho_new = _dot(rhat, r, part, par)
-        if rho_new == 0.0 or omega == 0.0 or not math.isfinite(rho_new):
-            break  # breakdown: report what was reached
-        beta = (rho_new / rho) * (alpha / omega)
-        rho = rho_new
-        for i in range(n):
-            p[i] = r[i] + beta * (p[i] - omega * v[i])
-        _vcycle(indptr, cols, vals, inv_diag, p, phat, a_ptr, a_cols, a_vals, a_ip, a_d,
-                lev_inv_diag, v_off, p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr, r_cols, r_vals,
-                r_ip, r_d, coarse_inv, n_levels, xs, bs, ts, pre, post, damping, par)
-        _matvec(indptr, cols, vals, phat, v, par)
-        den = _dot(rhat, v, part, par)
-        if den == 0.0 or not math.isfinite(den):
-            break
-        alpha = rho / den
-        for i in range(n):
-            s[i] = r[i] - alpha * v[i]
-        snorm = math.sqrt(_dot(s, s, part, par))
-        if snorm <= rtol * bnorm:
-            for i in range(n):
-                x[i] += alpha * phat[i]
-            r[:] = s
-            rnorm = snorm
-            break
-        _vcycle(indptr, cols, vals, inv_diag, s, shat, a_ptr, a_cols, a_vals, a_ip, a_d,
-                lev_inv_diag, v_off, p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr, r_cols, r_vals,
-                r_ip, r_d, coarse_inv, n_levels, xs, bs, ts, pre, post, damping, par)
-        _matvec(indptr, cols, vals, shat, t, par)
-        tt = _dot(t, t, part, par)
-        omega = _dot(t, s, part, par) / tt if tt > 0.0 else 0.0
-        for i in range(n):
-            x[i] += alpha * phat[i] + omega * shat[i]
-            r[i] = s[i] - omega * t[i]
-        rnorm = math.sqrt(_dot(r, r, part, par))
-        if rnorm <= rtol * bnorm:
-            break
+    if math.sqrt(rr) > rtol * bnorm:
+        rhat[lo:hi] = r[lo:hi]
+        p[lo:hi] = 0.0
+        v[lo:hi] = 0.0
+        rho = 1.0
+        alpha = 1.0
+        omega = 1.0
+        while it < max_iter and passed >= 0:
+            it += 1
+            rho_new, passed = _team_dot(rhat, r, part[ndot % 3], lo, hi, count, passed, team)
+            ndot += 1
+            if rho_new == 0.0 or omega == 0.0 or not math.isfinite(rho_new):
+                break  # breakdown: report what was reached
+            beta = (rho_new / rho) * (alpha / omega)
+            rho = rho_new
+            for i in range(lo, hi):
+                p[i] = r[i] + beta * (p[i] - omega * v[i])
+            passed = _team_vcycle(me, team, bounds, count, passed, indptr, cols, vals,
+                                  inv_diag, p, phat, a_ptr, a_cols, a_vals, a_ip, a_d,
+                                  lev_inv_diag, v_off, p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr,
+                                  r_cols, r_vals, r_ip, r_d, coarse_inv, n_levels, xs, bs, ts,
+                                  pre, post, damping)
+            passed = barrier(count, passed, team)
+            for i in range(lo, hi):
+                v[i] = _row_product(indptr, cols, vals, phat, i)
+            den, passed = _team_dot(rhat, v, part[ndot % 3], lo, hi, count, passed, team)
+            ndot += 1
+            if den == 0.0 or not math.isfinite(den):
+                break
+            alpha = rho / den
+            for i in range(lo, hi):
+                s[i] = r[i] - alpha * v[i]
+            ss, passed = _team_dot(s, s, part[ndot % 3], lo, hi, count, passed, team)
+            ndot += 1
+            if math.sqrt(ss) <= rtol * bnorm:
+                for i in range(lo, hi):
+                    x[i] += alpha * phat[i]
+                break
+            passed = _team_vcycle(me, team, bounds, count, passed, indptr, cols, vals,
+                                  inv_diag, s, shat, a_ptr, a_cols, a_vals, a_ip, a_d,
+                                  lev_inv_diag, v_off, p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr,
+                                  r_cols, r_vals, r_ip, r_d, coarse_inv, n_levels, xs, bs, ts,
+                                  pre, post, damping)
+            passed = barrier(count, passed, team)
+            for i in range(lo, hi):
+                t[i] = _row_product(indptr, cols, vals, shat, i)
+            tt, passed = _team_dot(t, t, part[ndot % 3], lo, hi, count, passed, team)
+            ndot += 1
+            t_s, passed = _team_dot(t, s, part[ndot % 3], lo, hi, count, passed, team)
+            ndot += 1
+            omega = t_s / tt if tt > 0.0 else 0.0
+            for i in range(lo, hi):
+                x[i] += alpha * phat[i] + omega * shat[i]
+                r[i] = s[i] - omega * t[i]
+            rr, passed = _team_dot(r, r, part[ndot % 3], lo, hi, count, passed, team)
+            ndot += 1
+            if math.sqrt(rr) <= rtol * bnorm:
+                break
     # the true residual, not the recurrence's
-    _residual(indptr, cols, vals, x, b, r, par)
-    return it, math.sqrt(_dot(r, r, part, par)) / bnorm
+    passed = barrier(count, passed, team)
+    for i in range(lo, hi):
+        r[i] = _row_residual(indptr, cols, vals, x, b, i)
+    rr, passed = _team_dot(r, r, part[ndot % 3], lo, hi, count, passed, team)
+    if me == 0:
+        outcome[0], outcome[1] = it, math.sqrt(rr) / bnorm
+        outcome[2] = 1.0 if passed >= 0 else 0.0
+
+
+@exact_parallel
+def _bicgstab_by_team(team, bounds, count, work, part, outcome,
+                      indptr, cols, vals, inv_diag, b, x, rtol, max_iter,
+                      a_ptr, a_cols, a_vals, a_ip, a_d, lev_inv_diag, v_off,
+                      p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr, r_cols, r_vals, r_ip, r_d,
+                      coarse_inv, n_levels, pre, post, damping):
+    """:func:`_team_bicgstab` by ``team`` threads, one iteration of the region each: ``team``
+    must be the number of threads in use, or a thread would wait for one that never starts.
+    The arrays come from the caller (:meth:`Hierarchy.solve`): Numba may move a read of an
+    array made here and read after the region to before it."""
+    for me in prange(team):
+        _team_bicgstab(me, team, bounds, count, work, part, outcome,
+                       indptr, cols, vals, inv_diag, b, x, rtol, max_iter,
+                       a_ptr, a_cols, a_vals, a_ip, a_d, lev_inv_diag, v_off,
+                       p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr, r_cols, r_vals, r_ip, r_d,
+                       coarse_inv, n_levels, pre, post, damping)
+
+
+@exact
+def _bicgstab_alone(bounds, count, work, part, outcome,
+                    indptr, cols, vals, inv_diag, b, x, rtol, max_iter,
+                    a_ptr, a_cols, a_vals, a_ip, a_d, lev_inv_diag, v_off,
+                    p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr, r_cols, r_vals, r_ip, r_d,
+                    coarse_inv, n_levels, pre, post, damping):
+    """:func:`_team_bicgstab` as a team of one, on the calling thread (no region)."""
+    _team_bicgstab(0, 1, bounds, count, work, part, outcome,
+                   indptr, cols, vals, inv_diag, b, x, rtol, max_iter,
+                   a_ptr, a_cols, a_vals, a_ip, a_d, lev_inv_diag, v_off,
+                   p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr, r_cols, r_vals, r_ip, r_d,
+                   coarse_inv, n_levels, pre, post, damping)
 
 
 # ------------------------------------------------------------------------------------------
@@ -576,6 +628,7 @@ class Hierarchy:
         else:
             levels = []
         self.n_levels = max(len(levels), 1)
+        self._rooms = {}
         a_mats = [sp.csr_matrix((0, 0))] + [lv.A.tocsr() for lv in levels[1:]]
         p_mats = [lv.P.tocsr() for lv in levels[:-1]] or [sp.csr_matrix((0, 0))]
         r_mats = [lv.R.tocsr() for lv in levels[:-1]] or [sp.csr_matrix((0, 0))]
@@ -595,14 +648,48 @@ class Hierarchy:
         else:
             self.coarse_inv = np.zeros((1, 1))
 
+    def __getstate__(self):
+        state = dict(self.__dict__)
+        state["_rooms"] = {}   # work room of the solve, made again when needed
+        return state
+
+    def __setstate__(self, state):
+        self.__dict__.update(state)
+        self.__dict__.setdefault("_rooms", {})
+
+    def _room(self, n, team):
+        """(row bounds, work vectors, block sums) of a solve of n rows by ``team`` threads,
+        kept for the hierarchy's later solves."""
+        room = self._rooms.get((n, team))
+        if room is None:
+            sizes = np.diff(self.v_off)
+            sizes[0] = n
+            room = (team_bounds(sizes, team), np.zeros((11, max(n, int(self.v_off[-1])))),
+                    np.zeros((3, (n + _BLOCK - 1) // _BLOCK + 1)))
+            self._rooms = {(n, team): room}
+        return room
+
     def solve(self, indptr, cols, vals, b, x, rtol, max_iter):
         """BiCGSTAB on the (current) matrix, preconditioned by this hierarchy; x in place.
-        The matrix is as :func:`assemble` writes it, each row's diagonal first."""
+        The matrix is as :func:`assemble` writes it, each row's diagonal first. Returns
+        (iterations, relative residual). From TEAM_ROWS rows on, the threads in use solve it
+        as a team (:func:`_bicgstab_by_team`), with the same bits as one thread."""
         inv_diag = _inverse_leading_diagonal(indptr, vals)
-        return _bicgstab(indptr, cols, vals, inv_diag, b, x, rtol, max_iter,
-                         *self.a, self.inv_diag, self.v_off, *self.p, *self.r,
-                         self.coarse_inv, self.n_levels, PRE_SWEEPS, POST_SWEEPS, OMEGA,
-                         numba.get_num_threads() > 1)
+        n = b.shape[0]
+        team = numba.get_num_threads() if n >= TEAM_ROWS else 1
+        bounds, work, part = self._room(n, team)
+        count, outcome = counter(), np.zeros(3)
+        args = (bounds, count, work, part, outcome, indptr, cols, vals, inv_diag, b, x, rtol,
+                max_iter, *self.a, self.inv_diag, self.v_off, *self.p, *self.r,
+                self.coarse_inv, self.n_levels, PRE_SWEEPS, POST_SWEEPS, OMEGA)
+        if team == 1:
+            _bicgstab_alone(*args)
+        else:
+            _bicgstab_by_team(team, *args)
+        if outcome[2] == 0.0:
+            raise RuntimeError(f"the PPE solve's team of {team} threads broke up: a thread "
+                               "waited at a barrier for one that never came")
+        return int(outcome[0]), float(outcome[1])
 
 
 class PressureSolver:
@@ -651,10 +738,10 @@ class PressureSolver:
             a = sp.csr_matrix((vals, cols, indptr), shape=(n_rows, n_rows))
             x = spla.spsolve(a.tocsc(), rhs)
             r = np.empty(n_rows)
-            _residual(indptr, cols, vals, x, rhs, r, False)
+            _residual(indptr, cols, vals, x, rhs, r)
             part = _block_room(n_rows)
-            bnorm = math.sqrt(_dot(rhs, rhs, part, False))
-            iterations, residual = 0, (math.sqrt(_dot(r, r, part, False)) / bnorm
+            bnorm = math.sqrt(_dot(rhs, rhs, part))
+            iterations, residual = 0, (math.sqrt(_dot(r, r, part)) / bnorm
                                        if bnorm > 0 else 0.0)
         else:
             stale = (self.hierarchy is None or self.age >= self.max_age

@@ -154,52 +154,88 @@ def test_assembled_rows_lead_with_their_diagonal(structure):
         assert fast.tobytes() == ppe._inverse_diagonal(indptr, cols, vals).tobytes()
 
 
-def test_parallel_bodies_give_the_serial_bits(rng):
-    """Every kernel of the solve has a parallel and a serial body, chosen by size (rows above
-    PARALLEL_ROWS, dot products above DOT_PARALLEL_ROWS): both must give the same bits, so
-    that a run's answer does not depend on its thread count. The study's runs are below
-    either size, so the determinism test of whole runs never reaches the parallel bodies."""
+def _team_and_alone(indptr, cols, vals, rhs, guess, rtol, threads):
+    """Solutions (and outcomes) of one hierarchy's solve on each thread count."""
+    import numba
+
+    h = ppe.Hierarchy(indptr, cols, vals)
+    out = {}
+    before = numba.get_num_threads()
+    try:
+        for t in threads:
+            numba.set_num_threads(t)
+            x = guess.copy()
+            its, res = h.solve(indptr, cols, vals, rhs, x, rtol, 300)
+            out[t] = (x, its, res)
+    finally:
+        numba.set_num_threads(before)
+    return h, out
+
+
+def test_team_solve_gives_the_one_thread_bits(rng):
+    """From TEAM_ROWS rows on, the threads solve the PPE as a team in one parallel region,
+    meeting at barriers. Every row and block sum is the same expression, compiled without
+    fastmath, so the result must have the one-thread bits: on a real system of a wave against
+    a slope (above TEAM_ROWS rows) and on a random M-matrix, to a tight and to the study's
+    tolerance (a different number of iterations, so a different exit). A race fails it: with
+    the barrier before the product A phat taken out, the two-thread solution differs."""
     import numba
 
     if numba.config.NUMBA_NUM_THREADS < 2:
         pytest.skip("one core: no second thread to split over")
-    before = numba.get_num_threads()
-    numba.set_num_threads(2)
+    kind, parent, prescribed, start, index, coeff, rho0, rho_star, dt, p = system_of(0.01, depth=0.3)
+    indptr, cols, vals, rhs, m = ppe.assemble(kind, parent, prescribed, start, index, coeff,
+                                              rho0, rho_star, dt, 0.0, 1000.0)
+    assert rhs.shape[0] >= ppe.TEAM_ROWS
+    for rtol in (1e-6, 1e-10):
+        h, out = _team_and_alone(indptr, cols, vals, rhs, np.zeros(rhs.shape[0]), rtol, (1, 2))
+        assert h.n_levels > 2
+        assert out[1][2] <= rtol and out[1][1] > 1
+        assert out[1][0].tobytes() == out[2][0].tobytes(), rtol
+        assert (out[1][1], out[1][2]) == (out[2][1], out[2][2])
+    # a random M-matrix row pattern, from a random guess
+    n, per_row = ppe.TEAM_ROWS + 4321, 9
+    cols = np.concatenate([np.arange(n)[:, None], rng.integers(0, n, (n, per_row - 1))],
+                          axis=1).ravel().astype(np.int64)
+    vals = np.concatenate([np.full((n, 1), 10.0), -rng.uniform(0, 1, (n, per_row - 1))],
+                          axis=1).ravel()
+    indptr = np.arange(0, n * per_row + 1, per_row, dtype=np.int64)
+    _, out = _team_and_alone(indptr, cols, vals, rng.normal(size=n), rng.normal(size=n), 1e-10,
+                             (1, 2))
+    assert out[1][0].tobytes() == out[2][0].tobytes()
+    assert (out[1][1], out[1][2]) == (out[2][1], out[2][2])
+
+
+def test_team_bounds_cover_every_row_once_on_whole_blocks():
+    """Each level's rows are split into consecutive ranges covering it once; on level 0 every
+    boundary but the last is a multiple of the dot products' block, so that a thread's block
+    sums are of its own rows."""
+    sizes = [ppe._BLOCK * 7 + 5, 2000, 61, 3]
+    for team in (1, 2, 3, 8):
+        b = ppe.team_bounds(sizes, team)
+        assert np.all(b[:, 0] == 0) and np.array_equal(b[:, -1], sizes)
+        assert np.all(np.diff(b, axis=1) >= 0)
+        assert np.all(b[0, :-1] % ppe._BLOCK == 0)
+
+
+def test_a_barrier_without_its_partner_gives_up():
+    """A team larger than the threads running it would wait forever: the barrier gives up
+    (-1) and stays given up, and the solve reports it instead of hanging."""
+    from isph import _sync
+
+    count = _sync.counter()
+    assert _sync.barrier(count, 0, 1) == 1          # a team of one never waits
+    assert _sync.barrier(count, -1, 2) == -1        # once broken, always broken
+    old = _sync.GIVE_UP
     try:
-        n = ppe.DOT_PARALLEL_ROWS + 12345
-        a, b = rng.normal(size=n), rng.normal(size=n)
-        part = ppe._block_room(n)
-        assert ppe._dot(a, b, part, True) == ppe._dot(a, b, part, False)
-        # a random M-matrix row pattern above PARALLEL_ROWS rows: products, residuals, sweeps
-        m, per_row = ppe.PARALLEL_ROWS + 4321, 9
-        cols = np.concatenate([np.arange(m)[:, None], rng.integers(0, m, (m, per_row - 1))],
-                              axis=1).ravel().astype(np.int64)
-        vals = np.concatenate([np.full((m, 1), 10.0), -rng.uniform(0, 1, (m, per_row - 1))],
-                              axis=1).ravel()
-        indptr = np.arange(0, m * per_row + 1, per_row, dtype=np.int64)
-        x, rhs = rng.normal(size=m), rng.normal(size=m)
-        inv_diag = ppe._inverse_diagonal(indptr, cols, vals)
-        for kernel, extra in ((ppe._matvec, ()), (ppe._residual, (rhs,))):
-            out_p, out_s = np.empty(m), np.empty(m)
-            kernel(indptr, cols, vals, x, *extra, out_p, True)
-            kernel(indptr, cols, vals, x, *extra, out_s, False)
-            assert out_p.tobytes() == out_s.tobytes(), kernel.__name__
-        out_p, out_s = np.empty(m), np.empty(m)
-        ppe._jacobi_sweep(indptr, cols, vals, inv_diag, 0.8, rhs, x, out_p, True)
-        ppe._jacobi_sweep(indptr, cols, vals, inv_diag, 0.8, rhs, x, out_s, False)
-        assert out_p.tobytes() == out_s.tobytes()
-        # and a whole preconditioned solve on it, on two threads and on one
-        h = ppe.Hierarchy(indptr, cols, vals)
-        assert h.n_levels > 1
-        sol = {}
-        for threads in (2, 1):
-            numba.set_num_threads(threads)
-            sol[threads] = np.zeros(m)
-            its, res = h.solve(indptr, cols, vals, rhs, sol[threads], 1e-10, 200)
-            assert res <= 1e-10
-        assert sol[1].tobytes() == sol[2].tobytes()
+        # GIVE_UP is compiled in as a global: a fresh function sees the lowered bound
+        import numba
+
+        _sync.GIVE_UP = 1000
+        src = numba.njit(_sync.barrier.py_func)
+        assert src(count, 0, 2) == -1
     finally:
-        numba.set_num_threads(before)
+        _sync.GIVE_UP = old
 
 
 def test_one_neighbour_list_per_step_equals_two(monkeypatch):
