@@ -112,7 +112,7 @@ def _gs_blocks(indptr, cols, vals, inv_diag, b, x, forward):
 def _vcycle_gs(a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0, x0, a_ptr, a_cols, a_vals, a_ip, a_d,
                inv_diag, v_off, p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr, r_cols, r_vals, r_ip,
                r_d, coarse_inv, n_levels, xs, bs, ts):
-    """ppe._team_vcycle (one thread) with one block Gauss-Seidel sweep before and after the correction."""
+    """ppe._vcycle with one block Gauss-Seidel sweep before and after the correction."""
     for lev in range(n_levels - 1):
         ptr, cl, vl, dg, b, x = ppe._level_system(lev, a0_ptr, a0_cols, a0_vals, a0_inv_diag,
                                                   b0, x0, a_ptr, a_cols, a_vals, a_ip, a_d,
@@ -155,22 +155,17 @@ def _precondition(gs, indptr, cols, vals, inv_diag, b, x, a_ptr, a_cols, a_vals,
                    lev_inv_diag, v_off, p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr, r_cols, r_vals,
                    r_ip, r_d, coarse_inv, n_levels, xs, bs, ts)
     else:
-        bounds = np.zeros((n_levels, 2), dtype=np.int64)   # a team of one
-        bounds[0, 1] = b.shape[0]
-        for lev in range(1, n_levels):
-            bounds[lev, 1] = v_off[lev + 1] - v_off[lev]
-        ppe._team_vcycle(0, 1, bounds, np.zeros(1, dtype=np.int64), 0, indptr, cols, vals,
-                         inv_diag, b, x, a_ptr, a_cols, a_vals, a_ip, a_d, lev_inv_diag, v_off,
-                         p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr, r_cols, r_vals, r_ip, r_d,
-                         coarse_inv, n_levels, xs, bs, ts, ppe.PRE_SWEEPS, ppe.POST_SWEEPS,
-                         ppe.OMEGA)
+        ppe._vcycle(indptr, cols, vals, inv_diag, b, x, a_ptr, a_cols, a_vals, a_ip, a_d,
+                    lev_inv_diag, v_off, p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr, r_cols,
+                    r_vals, r_ip, r_d, coarse_inv, n_levels, xs, bs, ts, ppe.PRE_SWEEPS,
+                    ppe.POST_SWEEPS, ppe.OMEGA)
 
 
 @serial
 def _bicgstab_gs(indptr, cols, vals, inv_diag, b, x, rtol, max_iter, a_ptr, a_cols, a_vals,
                  a_ip, a_d, lev_inv_diag, v_off, p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr,
                  r_cols, r_vals, r_ip, r_d, coarse_inv, n_levels):
-    """BiCGSTAB as ppe._team_bicgstab, with the block Gauss-Seidel V-cycle; returns (V-cycles,
+    """BiCGSTAB as ppe._bicgstab, with the block Gauss-Seidel V-cycle; returns (V-cycles,
     relative residual)."""
     n = b.shape[0]
     part = ppe._block_room(n)

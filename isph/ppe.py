@@ -25,10 +25,10 @@ dominant rows) but not symmetric, because the dummy mapping adds wall columns to
 only. It is solved by BiCGSTAB written in Numba, preconditioned by one V-cycle of classical
 (Ruge-Stueben) algebraic multigrid: pyamg builds the hierarchy (coarse grids, interpolation),
 and the cycle runs here, with two damped-Jacobi sweeps on each level and a dense inverse on the
-coarsest. Jacobi keeps every stage a parallel gather. On more than one thread the threads
-solve as a team in one parallel region, meeting at barriers, and give the same bits as one
-thread: the solve is compiled without fastmath and its dot products are summed in fixed
-blocks. The iteration
+coarsest. Jacobi keeps every stage a parallel gather. From TEAM_ROWS rows on, the threads
+solve as a team in one parallel region, meeting at barriers, with the same bits on any number
+of threads: that solve is compiled without fastmath and its dot products are summed in fixed
+blocks. Smaller systems are solved on one thread. The iteration
 count does not grow as dr shrinks (about 3-5 at a relative residual of 1e-6 from dr = 0.02 to
 0.005 m, against 120-300 for Jacobi alone).
 
@@ -213,16 +213,15 @@ def assemble(kind, parent, prescribed, start, index, coeff, rho0, rho_star, dt, 
 
 
 # ------------------------------------------------------------------------------------------
-# Building blocks of the solve
+# The solve of a small system: BiCGSTAB and the V-cycle on one thread
 #
-# The solve is compiled without fastmath (``exact``): each sum is added in the order written
-# and nothing is contracted or reassociated, so a row or a block sum has the same bits whatever
-# loop, thread or vector lane computes it. (With fastmath, the same source compiled into two
-# loops gave different roundings in a few rows: the compiler may reassociate each copy its own
-# way.) This is what makes the team solve below give the one-thread bits on any thread count.
+# Below TEAM_ROWS rows (every run of the Table 2 study) the solve runs on one thread,
+# compiled with the package's fastmath flags, as it has since the multigrid solver came in:
+# the committed results are this code's. From TEAM_ROWS rows on, the team solve below takes
+# over on any number of threads, one included.
 
 
-@exact
+@serial
 def _row_product(indptr, cols, vals, x, i):
     """(A x)_i."""
     s = 0.0
@@ -231,7 +230,7 @@ def _row_product(indptr, cols, vals, x, i):
     return s
 
 
-@exact
+@serial
 def _row_residual(indptr, cols, vals, x, b, i):
     """(b - A x)_i."""
     s = b[i]
@@ -240,47 +239,48 @@ def _row_residual(indptr, cols, vals, x, b, i):
     return s
 
 
-@exact
+@serial
 def _matvec(indptr, cols, vals, x, out):
     """out = A x."""
     for i in range(indptr.shape[0] - 1):
         out[i] = _row_product(indptr, cols, vals, x, i)
 
 
-@exact
+@serial
 def _residual(indptr, cols, vals, x, b, out):
     """out = b - A x."""
     for i in range(indptr.shape[0] - 1):
         out[i] = _row_residual(indptr, cols, vals, x, b, i)
 
 
-@exact
+@serial
 def _block_sum(a, b, blk):
-    """The sum of a_i b_i over block ``blk`` of the dot products."""
     s = 0.0
     for i in range(blk * _BLOCK, min(a.shape[0], (blk + 1) * _BLOCK)):
         s += a[i] * b[i]
     return s
 
 
-@exact
+@serial
 def _dot(a, b, part):
-    """a . b, summed in fixed blocks added in block order (the team solve's order); ``part``
-    is room for the block sums (:func:`_block_room`)."""
-    total = 0.0
-    for blk in range((a.shape[0] + _BLOCK - 1) // _BLOCK):
+    """a . b, summed in fixed blocks added in block order; ``part`` is room for the block sums
+    (at least len(a) / _BLOCK, rounded up)."""
+    part = part[:(a.shape[0] + _BLOCK - 1) // _BLOCK]
+    for blk in range(part.shape[0]):
         part[blk] = _block_sum(a, b, blk)
+    total = 0.0
+    for blk in range(part.shape[0]):
         total += part[blk]
     return total
 
 
-@exact
+@serial
 def _block_room(n):
     """Room for the block sums of :func:`_dot` over n values."""
     return np.empty(max((n + _BLOCK - 1) // _BLOCK, 1))
 
 
-@exact
+@serial
 def _inverse_diagonal(indptr, cols, vals):
     n = indptr.shape[0] - 1
     out = np.zeros(n)
@@ -291,7 +291,7 @@ def _inverse_diagonal(indptr, cols, vals):
     return out
 
 
-@exact
+@serial
 def _inverse_leading_diagonal(indptr, vals):
     """The inverse diagonal of a matrix whose rows each start with their diagonal entry, as
     :func:`assemble` writes them: the same values as :func:`_inverse_diagonal` without its
@@ -305,6 +305,169 @@ def _inverse_leading_diagonal(indptr, vals):
     return out
 
 
+@serial
+def _jacobi_sweep(indptr, cols, vals, inv_diag, omega, b, x, out):
+    """out = x + omega D^-1 (b - A x)."""
+    for i in range(indptr.shape[0] - 1):
+        out[i] = x[i] + omega * inv_diag[i] * _row_residual(indptr, cols, vals, x, b, i)
+
+
+# Levels 1 .. L-1 of the hierarchy are flat arrays with offsets; level 0 is the current matrix,
+# passed on its own.
+
+# One damped-Jacobi sweep before and one after the coarse-grid correction: the cheapest cycle
+# per unit of residual reduction of those measured (1 or 2 sweeps, omega 0.4 to 0.9).
+OMEGA = 0.8        # damping of the Jacobi smoother
+PRE_SWEEPS = 1     # Jacobi sweeps before the coarse-grid correction
+POST_SWEEPS = 1    # and after it
+
+
+@serial
+def _level(ptr_all, ip_off, d_off, level):
+    """(indptr view, data offset) of ``level`` in a flattened set of CSR matrices."""
+    return ptr_all[ip_off[level]:ip_off[level + 1]], d_off[level]
+
+
+@serial
+def _level_system(lev, a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0, x0, a_ptr, a_cols, a_vals,
+                  a_ip, a_d, inv_diag, v_off, xs, bs):
+    """(indptr, cols, vals, inverse diagonal, right-hand side, solution) of level ``lev``:
+    the current matrix and the cycle's own vectors on level 0, the hierarchy's on the others."""
+    if lev == 0:
+        return a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0, x0
+    ptr, off = _level(a_ptr, a_ip, a_d, lev)
+    nnz = ptr[ptr.shape[0] - 1]
+    lo, hi = v_off[lev], v_off[lev + 1]
+    return (ptr, a_cols[off:off + nnz], a_vals[off:off + nnz], inv_diag[lo:hi], bs[lo:hi],
+            xs[lo:hi])
+
+@serial
+def _vcycle(a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0, x0,
+            a_ptr, a_cols, a_vals, a_ip, a_d, inv_diag, v_off,
+            p_ptr, p_cols, p_vals, p_ip, p_d,
+            r_ptr, r_cols, r_vals, r_ip, r_d,
+            coarse_inv, n_levels, xs, bs, ts, pre, post, omega):
+    """x0 = M^-1 b0: one V-cycle. Work vectors of level l are xs/bs/ts[v_off[l]:v_off[l+1]]."""
+    if n_levels == 1:
+        for i in range(b0.shape[0]):
+            x0[i] = a0_inv_diag[i] * b0[i]
+        return
+    for lev in range(n_levels - 1):
+        ptr, cl, vl, dg, b, x = _level_system(lev, a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0,
+                                              x0, a_ptr, a_cols, a_vals, a_ip, a_d, inv_diag,
+                                              v_off, xs, bs)
+        t = ts[v_off[lev]:v_off[lev + 1]]
+        for i in range(x.shape[0]):
+            x[i] = omega * dg[i] * b[i]   # first sweep from x = 0
+        for _ in range(pre - 1):
+            _jacobi_sweep(ptr, cl, vl, dg, omega, b, x, t)
+            x[:] = t
+        _residual(ptr, cl, vl, x, b, t)
+        rp, ro = _level(r_ptr, r_ip, r_d, lev)
+        nr = rp.shape[0] - 1
+        _matvec(rp, r_cols[ro:ro + rp[nr]], r_vals[ro:ro + rp[nr]], t,
+                bs[v_off[lev + 1]:v_off[lev + 2]])
+    last = n_levels - 1
+    bc = bs[v_off[last]:v_off[last + 1]]
+    xc = xs[v_off[last]:v_off[last + 1]]
+    m = bc.shape[0]
+    for i in range(m):
+        s = 0.0
+        for j in range(m):
+            s += coarse_inv[i, j] * bc[j]
+        xc[i] = s
+    for lev in range(n_levels - 2, -1, -1):
+        ptr, cl, vl, dg, b, x = _level_system(lev, a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0,
+                                              x0, a_ptr, a_cols, a_vals, a_ip, a_d, inv_diag,
+                                              v_off, xs, bs)
+        t = ts[v_off[lev]:v_off[lev + 1]]
+        pp, po = _level(p_ptr, p_ip, p_d, lev)
+        npr = pp.shape[0] - 1
+        _matvec(pp, p_cols[po:po + pp[npr]], p_vals[po:po + pp[npr]],
+                xs[v_off[lev + 1]:v_off[lev + 2]], t)
+        for i in range(x.shape[0]):
+            x[i] += t[i]
+        for _ in range(post):
+            _jacobi_sweep(ptr, cl, vl, dg, omega, b, x, t)
+            x[:] = t
+
+
+@serial
+def _bicgstab(indptr, cols, vals, inv_diag, b, x, rtol, max_iter,
+              a_ptr, a_cols, a_vals, a_ip, a_d, lev_inv_diag, v_off,
+              p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr, r_cols, r_vals, r_ip, r_d,
+              coarse_inv, n_levels, pre, post, damping):
+    """Preconditioned BiCGSTAB (van der Vorst 1992) on A x = b from the guess in ``x``
+    (updated in place). Returns (iterations, relative residual ||b - A x|| / ||b||)."""
+    n = b.shape[0]
+    part = _block_room(n)
+    bnorm = math.sqrt(_dot(b, b, part))
+    if bnorm == 0.0:
+        x[:] = 0.0
+        return 0, 0.0
+    nv = v_off[n_levels]
+    xs = np.zeros(nv)
+    bs = np.zeros(nv)
+    ts = np.zeros(nv)
+    r = np.empty(n)
+    _residual(indptr, cols, vals, x, b, r)
+    rnorm = math.sqrt(_dot(r, r, part))
+    if rnorm <= rtol * bnorm:
+        return 0, rnorm / bnorm
+    rhat = r.copy()
+    p = np.zeros(n)
+    v = np.zeros(n)
+    phat = np.empty(n)
+    shat = np.empty(n)
+    s = np.empty(n)
+    t = np.empty(n)
+    rho = 1.0
+    alpha = 1.0
+    omega = 1.0
+    it = 0
+    while it < max_iter:
+        it += 1
+        rho_new = _dot(rhat, r, part)
+        if rho_new == 0.0 or omega == 0.0 or not math.isfinite(rho_new):
+            break  # breakdown: report what was reached
+        beta = (rho_new / rho) * (alpha / omega)
+        rho = rho_new
+        for i in range(n):
+            p[i] = r[i] + beta * (p[i] - omega * v[i])
+        _vcycle(indptr, cols, vals, inv_diag, p, phat, a_ptr, a_cols, a_vals, a_ip, a_d,
+                lev_inv_diag, v_off, p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr, r_cols, r_vals,
+                r_ip, r_d, coarse_inv, n_levels, xs, bs, ts, pre, post, damping)
+        _matvec(indptr, cols, vals, phat, v)
+        den = _dot(rhat, v, part)
+        if den == 0.0 or not math.isfinite(den):
+            break
+        alpha = rho / den
+        for i in range(n):
+            s[i] = r[i] - alpha * v[i]
+        snorm = math.sqrt(_dot(s, s, part))
+        if snorm <= rtol * bnorm:
+            for i in range(n):
+                x[i] += alpha * phat[i]
+            r[:] = s
+            rnorm = snorm
+            break
+        _vcycle(indptr, cols, vals, inv_diag, s, shat, a_ptr, a_cols, a_vals, a_ip, a_d,
+                lev_inv_diag, v_off, p_ptr, p_cols, p_vals, p_ip, p_d, r_ptr, r_cols, r_vals,
+                r_ip, r_d, coarse_inv, n_levels, xs, bs, ts, pre, post, damping)
+        _matvec(indptr, cols, vals, shat, t)
+        tt = _dot(t, t, part)
+        omega = _dot(t, s, part) / tt if tt > 0.0 else 0.0
+        for i in range(n):
+            x[i] += alpha * phat[i] + omega * shat[i]
+            r[i] = s[i] - omega * t[i]
+        rnorm = math.sqrt(_dot(r, r, part))
+        if rnorm <= rtol * bnorm:
+            break
+    # the true residual, not the recurrence's
+    _residual(indptr, cols, vals, x, b, r)
+    return it, math.sqrt(_dot(r, r, part)) / bnorm
+
+
 # ------------------------------------------------------------------------------------------
 # The V-cycle and BiCGSTAB, by a team of threads in one parallel region.
 #
@@ -314,22 +477,26 @@ def _inverse_leading_diagonal(indptr, vals):
 # stage, and meets the others at a barrier (:func:`isph._sync.barrier`) wherever a stage reads
 # rows another thread wrote, or writes rows another may still be reading. The scalars (dots,
 # alpha, omega, the stopping tests) are computed by every thread from the same block sums in
-# the same order, so all take the same branches. A team of one is the serial solve.
+# the same order, so all take the same branches.
+#
+# The team's loops are compiled without fastmath (``exact``): each sum is added in the order
+# written and nothing is contracted or reassociated, so a row or a block sum has the same bits
+# whatever thread, loop range or vector lane computes it, and a team of any size, one included,
+# gives the same bits. (With fastmath the same source, compiled into loops over different row
+# ranges, rounded a few rows differently.) The one-thread solve above keeps fastmath so that the
+# runs below TEAM_ROWS keep their bits; the two differ in rounding only.
 #
 # Why one region: a region of its own for each stage (the first version of the parallel solve)
 # costs a wake-up of the sleeping second thread per stage, 70-100 us on a small virtual machine
 # (benchmarks/threads_latency.txt), as much as the work of a level of 10,000 rows, so only
 # level 0 was worth splitting. A barrier costs about 0.1 us, and every level is split.
 
-# One damped-Jacobi sweep before and one after the coarse-grid correction: the cheapest cycle
-# per unit of residual reduction of those measured (1 or 2 sweeps, omega 0.4 to 0.9).
-OMEGA = 0.8        # damping of the Jacobi smoother
-PRE_SWEEPS = 1     # Jacobi sweeps before the coarse-grid correction
-POST_SWEEPS = 1    # and after it
-
-# The team solve runs from this many rows on; below, one thread (a team's hand-overs cost
-# more than half the work of a small system).
-TEAM_ROWS = 8192
+# The team solve runs from this many rows on, on any number of threads; below, the one-thread
+# solve above. Below it, a second thread gains little (15,000 particles is also where a run
+# gets a second thread by default, isph._jit.PARTICLES_PER_EXTRA_THREAD), and every run of the
+# Table 2 study, the time-step study and the dr >= 0.01 m convergence runs stays bit for bit
+# what it was.
+TEAM_ROWS = 16384
 
 
 def team_bounds(sizes, team):
@@ -345,30 +512,37 @@ def team_bounds(sizes, team):
 
 
 @exact
-def _level(ptr_all, ip_off, d_off, level):
-    """(indptr view, data offset) of ``level`` in a flattened set of CSR matrices."""
-    return ptr_all[ip_off[level]:ip_off[level + 1]], d_off[level]
+def _exact_row_product(indptr, cols, vals, x, i):
+    """(A x)_i, each product and sum rounded as written."""
+    s = 0.0
+    for k in range(indptr[i], indptr[i + 1]):
+        s += vals[k] * x[cols[k]]
+    return s
 
 
 @exact
-def _level_system(lev, a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0, x0, a_ptr, a_cols, a_vals,
-                  a_ip, a_d, inv_diag, v_off, xs, bs):
-    """(indptr, cols, vals, inverse diagonal, right-hand side, solution) of level ``lev``:
-    the current matrix and the cycle's own vectors on level 0, the hierarchy's on the others."""
-    if lev == 0:
-        return a0_ptr, a0_cols, a0_vals, a0_inv_diag, b0, x0
-    ptr, off = _level(a_ptr, a_ip, a_d, lev)
-    nnz = ptr[ptr.shape[0] - 1]
-    lo, hi = v_off[lev], v_off[lev + 1]
-    return (ptr, a_cols[off:off + nnz], a_vals[off:off + nnz], inv_diag[lo:hi], bs[lo:hi],
-            xs[lo:hi])
+def _exact_row_residual(indptr, cols, vals, x, b, i):
+    """(b - A x)_i, each product and sum rounded as written."""
+    s = b[i]
+    for k in range(indptr[i], indptr[i + 1]):
+        s -= vals[k] * x[cols[k]]
+    return s
+
+
+@exact
+def _exact_block_sum(a, b, blk):
+    """The sum of a_i b_i over block ``blk`` of the dot products, in order."""
+    s = 0.0
+    for i in range(blk * _BLOCK, min(a.shape[0], (blk + 1) * _BLOCK)):
+        s += a[i] * b[i]
+    return s
 
 
 @exact
 def _jacobi_rows(ptr, cols, vals, inv_diag, omega, b, x, out, lo, hi):
     """out = x + omega D^-1 (b - A x) on rows [lo, hi): one damped-Jacobi sweep."""
     for i in range(lo, hi):
-        out[i] = x[i] + omega * inv_diag[i] * _row_residual(ptr, cols, vals, x, b, i)
+        out[i] = x[i] + omega * inv_diag[i] * _exact_row_residual(ptr, cols, vals, x, b, i)
 
 
 @exact
@@ -377,7 +551,7 @@ def _team_dot(a, b, part, lo, hi, count, passed, team):
     barrier, and the sum of all blocks in block order (the same total on every thread).
     Returns (total, barriers passed)."""
     for blk in range(lo // _BLOCK, (hi + _BLOCK - 1) // _BLOCK):
-        part[blk] = _block_sum(a, b, blk)
+        part[blk] = _exact_block_sum(a, b, blk)
     passed = barrier(count, passed, team)
     total = 0.0
     for blk in range((a.shape[0] + _BLOCK - 1) // _BLOCK):
@@ -415,13 +589,13 @@ def _team_vcycle(me, team, bounds, count, passed,
             x[lo:hi] = t[lo:hi]
         passed = barrier(count, passed, team)
         for i in range(lo, hi):
-            t[i] = _row_residual(ptr, cl, vl, x, b, i)
+            t[i] = _exact_row_residual(ptr, cl, vl, x, b, i)
         passed = barrier(count, passed, team)
         rp, ro = _level(r_ptr, r_ip, r_d, lev)
         rc, rv = r_cols[ro:ro + rp[rp.shape[0] - 1]], r_vals[ro:ro + rp[rp.shape[0] - 1]]
         bn = bs[v_off[lev + 1]:v_off[lev + 2]]
         for i in range(bounds[lev + 1, me], bounds[lev + 1, me + 1]):
-            bn[i] = _row_product(rp, rc, rv, t, i)
+            bn[i] = _exact_row_product(rp, rc, rv, t, i)
     last = n_levels - 1
     bc = bs[v_off[last]:v_off[last + 1]]
     xc = xs[v_off[last]:v_off[last + 1]]
@@ -442,7 +616,7 @@ def _team_vcycle(me, team, bounds, count, passed,
         xn = xs[v_off[lev + 1]:v_off[lev + 2]]
         passed = barrier(count, passed, team)
         for i in range(lo, hi):
-            x[i] += _row_product(pp, pc, pv, xn, i)
+            x[i] += _exact_row_product(pp, pc, pv, xn, i)
         for _ in range(post):
             passed = barrier(count, passed, team)
             _jacobi_rows(ptr, cl, vl, dg, omega, b, x, t, lo, hi)
@@ -480,7 +654,7 @@ def _team_bicgstab(me, team, bounds, count, work, part, outcome,
             outcome[0], outcome[1], outcome[2] = 0.0, 0.0, 1.0 if passed >= 0 else 0.0
         return
     for i in range(lo, hi):
-        r[i] = _row_residual(indptr, cols, vals, x, b, i)
+        r[i] = _exact_row_residual(indptr, cols, vals, x, b, i)
     rr, passed = _team_dot(r, r, part[ndot % 3], lo, hi, count, passed, team)
     ndot += 1
     it = 0
@@ -508,7 +682,7 @@ def _team_bicgstab(me, team, bounds, count, work, part, outcome,
                                   pre, post, damping)
             passed = barrier(count, passed, team)
             for i in range(lo, hi):
-                v[i] = _row_product(indptr, cols, vals, phat, i)
+                v[i] = _exact_row_product(indptr, cols, vals, phat, i)
             den, passed = _team_dot(rhat, v, part[ndot % 3], lo, hi, count, passed, team)
             ndot += 1
             if den == 0.0 or not math.isfinite(den):
@@ -529,7 +703,7 @@ def _team_bicgstab(me, team, bounds, count, work, part, outcome,
                                   pre, post, damping)
             passed = barrier(count, passed, team)
             for i in range(lo, hi):
-                t[i] = _row_product(indptr, cols, vals, shat, i)
+                t[i] = _exact_row_product(indptr, cols, vals, shat, i)
             tt, passed = _team_dot(t, t, part[ndot % 3], lo, hi, count, passed, team)
             ndot += 1
             t_s, passed = _team_dot(t, s, part[ndot % 3], lo, hi, count, passed, team)
@@ -545,7 +719,7 @@ def _team_bicgstab(me, team, bounds, count, work, part, outcome,
     # the true residual, not the recurrence's
     passed = barrier(count, passed, team)
     for i in range(lo, hi):
-        r[i] = _row_residual(indptr, cols, vals, x, b, i)
+        r[i] = _exact_row_residual(indptr, cols, vals, x, b, i)
     rr, passed = _team_dot(r, r, part[ndot % 3], lo, hi, count, passed, team)
     if me == 0:
         outcome[0], outcome[1] = it, math.sqrt(rr) / bnorm
@@ -672,16 +846,20 @@ class Hierarchy:
     def solve(self, indptr, cols, vals, b, x, rtol, max_iter):
         """BiCGSTAB on the (current) matrix, preconditioned by this hierarchy; x in place.
         The matrix is as :func:`assemble` writes it, each row's diagonal first. Returns
-        (iterations, relative residual). From TEAM_ROWS rows on, the threads in use solve it
-        as a team (:func:`_bicgstab_by_team`), with the same bits as one thread."""
+        (iterations, relative residual). Below TEAM_ROWS rows one thread solves it
+        (:func:`_bicgstab`); from TEAM_ROWS rows on, the threads in use solve it as a team
+        (:func:`_bicgstab_by_team`), with the same bits on any number of them."""
         inv_diag = _inverse_leading_diagonal(indptr, vals)
         n = b.shape[0]
-        team = numba.get_num_threads() if n >= TEAM_ROWS else 1
+        hierarchy = (*self.a, self.inv_diag, self.v_off, *self.p, *self.r, self.coarse_inv,
+                     self.n_levels, PRE_SWEEPS, POST_SWEEPS, OMEGA)
+        if n < TEAM_ROWS:
+            return _bicgstab(indptr, cols, vals, inv_diag, b, x, rtol, max_iter, *hierarchy)
+        team = numba.get_num_threads()
         bounds, work, part = self._room(n, team)
         count, outcome = counter(), np.zeros(3)
         args = (bounds, count, work, part, outcome, indptr, cols, vals, inv_diag, b, x, rtol,
-                max_iter, *self.a, self.inv_diag, self.v_off, *self.p, *self.r,
-                self.coarse_inv, self.n_levels, PRE_SWEEPS, POST_SWEEPS, OMEGA)
+                max_iter, *hierarchy)
         if team == 1:
             _bicgstab_alone(*args)
         else:

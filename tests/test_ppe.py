@@ -183,7 +183,7 @@ def test_team_solve_gives_the_one_thread_bits(rng):
 
     if numba.config.NUMBA_NUM_THREADS < 2:
         pytest.skip("one core: no second thread to split over")
-    kind, parent, prescribed, start, index, coeff, rho0, rho_star, dt, p = system_of(0.01, depth=0.3)
+    kind, parent, prescribed, start, index, coeff, rho0, rho_star, dt, p = system_of(0.01, depth=0.4)
     indptr, cols, vals, rhs, m = ppe.assemble(kind, parent, prescribed, start, index, coeff,
                                               rho0, rho_star, dt, 0.0, 1000.0)
     assert rhs.shape[0] >= ppe.TEAM_ROWS
@@ -204,6 +204,31 @@ def test_team_solve_gives_the_one_thread_bits(rng):
                              (1, 2))
     assert out[1][0].tobytes() == out[2][0].tobytes()
     assert (out[1][1], out[1][2]) == (out[2][1], out[2][2])
+
+
+def test_team_solve_is_the_one_thread_solve_to_rounding():
+    """Below TEAM_ROWS one thread solves with the package's fastmath flags (the committed
+    study's bits), from it on the team solve without them: the same algorithm, so on the same
+    system the same iteration count and solutions equal to rounding."""
+    kind, parent, prescribed, start, index, coeff, rho0, rho_star, dt, p = system_of(0.02)
+    indptr, cols, vals, rhs, m = ppe.assemble(kind, parent, prescribed, start, index, coeff,
+                                              rho0, rho_star, dt, 0.0, 1000.0)
+    n = rhs.shape[0]
+    assert n < ppe.TEAM_ROWS
+    h = ppe.Hierarchy(indptr, cols, vals)
+    x_small = np.zeros(n)
+    its, res = h.solve(indptr, cols, vals, rhs, x_small, 1e-10, 300)
+    x_team = np.zeros(n)
+    bounds, work, part = h._room(n, 1)
+    outcome = np.zeros(3)
+    ppe._bicgstab_alone(bounds, ppe.counter(), work, part, outcome, indptr, cols, vals,
+                        ppe._inverse_leading_diagonal(indptr, vals), rhs, x_team, 1e-10, 300,
+                        *h.a, h.inv_diag, h.v_off, *h.p, *h.r, h.coarse_inv, h.n_levels,
+                        ppe.PRE_SWEEPS, ppe.POST_SWEEPS, ppe.OMEGA)
+    assert outcome[2] == 1.0 and int(outcome[0]) == its
+    assert res <= 1e-10 and outcome[1] <= 1e-10
+    # both within 1e-10 of the solution: the difference is far below that, at rounding
+    assert np.abs(x_team - x_small).max() <= 1e-9 * np.abs(x_small).max()
 
 
 def test_team_bounds_cover_every_row_once_on_whole_blocks():
