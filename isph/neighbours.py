@@ -6,6 +6,7 @@ particle's list is by cell, then by particle number, so a build is deterministic
 """
 import math
 
+import numba
 import numpy as np
 
 from ._jit import parallel, prange, serial
@@ -49,8 +50,23 @@ def build_cells(x, z, size):
     return xmin, zmin, ncx, ncz, cell_start, order
 
 
+@serial
+def _block_count(c, ncx, ncz, cell_start):
+    """Particles in the 3 x 3 block of cells around cell c."""
+    cx, cz = c % ncx, c // ncx
+    bx0, bx1 = max(cx - 1, 0), min(cx + 1, ncx - 1)
+    m = 0
+    for bz in range(max(cz - 1, 0), min(cz + 2, ncz)):
+        m += cell_start[bx1 + ncx * bz + 1] - cell_start[bx0 + ncx * bz]
+    return m
+
+
+# Runs of cells a thread gets in the neighbour search (some spare for cells of uneven fill).
+CHUNKS_PER_THREAD = 4
+
+
 @parallel
-def _fill_by_cell(xs, zs, radius2, ncx, ncz, cell_start, order, cap, slots, counts):
+def _fill_by_cell(xs, zs, radius2, ncx, ncz, cell_start, order, cap, slots, counts, runs):
     """The neighbours of i into slots[i*(cap+1) : i*(cap+1) + counts[i]], in cell order, then
     by particle number. ``xs``, ``zs`` are the positions in cell order (x[order], z[order]).
 
@@ -58,44 +74,57 @@ def _fill_by_cell(xs, zs, radius2, ncx, ncz, cell_start, order, cap, slots, coun
     the cell-ordered arrays (one per row of cells), copied once into a contiguous candidate
     list that every particle of the cell then tests in a loop the compiler vectorises. A
     particle with more than ``cap`` has its count right but its slots incomplete (the caller
-    checks)."""
+    checks).
+
+    The cells are dealt to the threads in runs of consecutive cells holding about the same
+    number of particles (``runs`` of them, CHUNKS_PER_THREAD a thread): split by cell number,
+    the upper rows of cells, mostly air, would leave one thread with nearly all the water.
+    Each run makes its candidate buffers once. What a particle gets does not depend on the
+    split."""
     stride = cap + 1
-    for c in prange(ncx * ncz):
-        first, last = cell_start[c], cell_start[c + 1]
-        if first == last:
-            continue
-        cx, cz = c % ncx, c // ncx
-        bx0, bx1 = max(cx - 1, 0), min(cx + 1, ncx - 1)
-        bz0, bz1 = max(cz - 1, 0), min(cz + 2, ncz)
-        m = 0
-        for bz in range(bz0, bz1):
-            m += cell_start[bx1 + ncx * bz + 1] - cell_start[bx0 + ncx * bz]
-        cand = np.empty(m, dtype=np.int64)   # positions in cell order of the candidates
-        cx_ = np.empty(m)
-        cz_ = np.empty(m)
-        q = 0
-        for bz in range(bz0, bz1):
-            for s in range(cell_start[bx0 + ncx * bz], cell_start[bx1 + ncx * bz + 1]):
-                cand[q] = s
-                cx_[q] = xs[s]
-                cz_[q] = zs[s]
-                q += 1
-        inside = np.empty(m, dtype=np.bool_)
-        for si in range(first, last):
-            xi, zi = xs[si], zs[si]
-            for q in range(m):
-                dx = xi - cx_[q]
-                dz = zi - cz_[q]
-                inside[q] = dx * dx + dz * dz < radius2
-            i = order[si]
-            base = i * stride
-            k = 0
-            for q in range(m):
-                if inside[q] and cand[q] != si:
-                    if k < cap:
-                        slots[base + k] = order[cand[q]]
-                    k += 1
-            counts[i] = k
+    n_cells = ncx * ncz
+    n = xs.shape[0]
+    runs = max(1, min(n_cells, runs))
+    for run in prange(runs):
+        c0 = np.searchsorted(cell_start, run * n // runs)
+        c1 = n_cells if run == runs - 1 else np.searchsorted(cell_start, (run + 1) * n // runs)
+        most = 0
+        for c in range(c0, c1):
+            most = max(most, _block_count(c, ncx, ncz, cell_start))
+        cand = np.empty(most, dtype=np.int64)   # positions in cell order of the candidates
+        cand_x = np.empty(most)
+        cand_z = np.empty(most)
+        inside = np.empty(most, dtype=np.bool_)
+        for c in range(c0, c1):
+            first, last = cell_start[c], cell_start[c + 1]
+            if first == last:
+                continue
+            cx, cz = c % ncx, c // ncx
+            bx0, bx1 = max(cx - 1, 0), min(cx + 1, ncx - 1)
+            bz0, bz1 = max(cz - 1, 0), min(cz + 2, ncz)
+            m = 0
+            for bz in range(bz0, bz1):
+                for s in range(cell_start[bx0 + ncx * bz], cell_start[bx1 + ncx * bz + 1]):
+                    cand[m] = s
+                    cand_x[m] = xs[s]
+                    cand_z[m] = zs[s]
+                    m += 1
+            for si in range(first, last):
+                xi, zi = xs[si], zs[si]
+                for q in range(m):
+                    dx = xi - cand_x[q]
+                    dz = zi - cand_z[q]
+                    inside[q] = dx * dx + dz * dz < radius2
+                i = order[si]
+                base = i * stride
+                k = 0
+                for q in range(m):
+                    if inside[q] and cand[q] != si:
+                        if k < cap:
+                            slots[base + k] = order[cand[q]]
+                        k += 1
+                counts[i] = k
+
 
 
 @parallel
@@ -121,7 +150,8 @@ def neighbour_list(x, z, radius, spacing=None):
     counts = np.empty(n, dtype=np.int64)
     while True:
         slots = np.empty(n * (cap + 1), dtype=np.int64)
-        _fill_by_cell(xs, zs, radius * radius, ncx, ncz, cell_start, order, cap, slots, counts)
+        _fill_by_cell(xs, zs, radius * radius, ncx, ncz, cell_start, order, cap, slots, counts,
+                      CHUNKS_PER_THREAD * numba.get_num_threads())
         most = int(counts.max(initial=0))
         if most <= cap:
             break

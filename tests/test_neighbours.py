@@ -77,3 +77,29 @@ def test_order_is_by_cell_then_particle_number(rng):
         for i, members in enumerate(brute_force(x, z, radius)):
             expected = sorted(members, key=lambda j: (cell[j], j))
             assert index[start[i]:start[i + 1]].tolist() == expected
+
+
+def test_the_split_of_cells_among_threads_does_not_change_the_list(rng):
+    """The cells are dealt out in runs holding about equal numbers of particles; the lists
+    must not depend on how many runs there are, on a flume-like set (water in the lower rows
+    of cells, air above, so that runs of equal particles are runs of very unequal cells)."""
+    from isph import neighbours as nb
+
+    x = np.concatenate([rng.uniform(0, 4, 3000), rng.uniform(0, 4, 20)])
+    z = np.concatenate([rng.uniform(0, 0.2, 3000), rng.uniform(0.2, 0.6, 20)])
+    radius = 0.05
+    xmin, zmin, ncx, ncz, cell_start, order = nb.build_cells(x, z, radius)
+    xs, zs = x[order], z[order]
+    cap = 64
+    lists = []
+    for runs in (1, 2, 7, 64, ncx * ncz + 5):
+        slots = np.full(x.size * (cap + 1), -1, dtype=np.int64)
+        counts = np.full(x.size, -1, dtype=np.int64)
+        nb._fill_by_cell(xs, zs, radius * radius, ncx, ncz, cell_start, order, cap, slots,
+                         counts, runs)
+        assert counts.min() >= 0   # every particle's cell was visited
+        lists.append([slots[i * (cap + 1):i * (cap + 1) + counts[i]].tolist()
+                      for i in range(x.size)])
+    assert all(other == lists[0] for other in lists[1:])
+    start, index = neighbour_list(x, z, radius)
+    assert lists[0] == [index[start[i]:start[i + 1]].tolist() for i in range(x.size)]
