@@ -96,7 +96,7 @@ def _yield(typingctx):
 
 
 def counter() -> np.ndarray:
-    """A fresh barrier counter (its own cache line)."""
+    """A fresh barrier counter: element 0 counts the arrivals."""
     return np.zeros(16, dtype=np.int64)
 
 
