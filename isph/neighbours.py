@@ -51,12 +51,19 @@ def build_cells(x, z, size):
 
 
 @serial
+def _block(c, ncx, ncz):
+    """The 3 x 3 block of cells around cell c, clipped to the grid: columns bx0 .. bx1
+    (inclusive) of rows bz0 .. bz1 - 1."""
+    cx, cz = c % ncx, c // ncx
+    return max(cx - 1, 0), min(cx + 1, ncx - 1), max(cz - 1, 0), min(cz + 2, ncz)
+
+
+@serial
 def _block_count(c, ncx, ncz, cell_start):
     """Particles in the 3 x 3 block of cells around cell c."""
-    cx, cz = c % ncx, c // ncx
-    bx0, bx1 = max(cx - 1, 0), min(cx + 1, ncx - 1)
+    bx0, bx1, bz0, bz1 = _block(c, ncx, ncz)
     m = 0
-    for bz in range(max(cz - 1, 0), min(cz + 2, ncz)):
+    for bz in range(bz0, bz1):
         m += cell_start[bx1 + ncx * bz + 1] - cell_start[bx0 + ncx * bz]
     return m
 
@@ -99,9 +106,7 @@ def _fill_by_cell(xs, zs, radius2, ncx, ncz, cell_start, order, cap, slots, coun
             first, last = cell_start[c], cell_start[c + 1]
             if first == last:
                 continue
-            cx, cz = c % ncx, c // ncx
-            bx0, bx1 = max(cx - 1, 0), min(cx + 1, ncx - 1)
-            bz0, bz1 = max(cz - 1, 0), min(cz + 2, ncz)
+            bx0, bx1, bz0, bz1 = _block(c, ncx, ncz)
             m = 0
             for bz in range(bz0, bz1):
                 for s in range(cell_start[bx0 + ncx * bz], cell_start[bx1 + ncx * bz + 1]):
