@@ -23,8 +23,8 @@ same 1/s^2 as the others (:func:`_extrapolated_wall_rows`).
 The matrix is an M-matrix (positive diagonal, non-positive off-diagonals, weakly diagonally
 dominant rows) but not symmetric, because the dummy mapping adds wall columns to fluid rows
 only. It is solved by BiCGSTAB written in Numba, preconditioned by one V-cycle of classical
-(Ruge-Stueben) algebraic multigrid: pyamg builds the hierarchy (coarse grids, interpolation),
-and the cycle runs here, with two damped-Jacobi sweeps on each level and a dense inverse on the
+(Ruge-Stueben) algebraic multigrid: :mod:`isph.amg` builds pyamg's hierarchy (coarse grids,
+interpolation) bit for bit with the threads in use, and the cycle runs here, with two damped-Jacobi sweeps on each level and a dense inverse on the
 coarsest. Jacobi keeps every stage a parallel gather. From TEAM_ROWS rows on, the threads
 solve as a team in one parallel region, meeting at barriers, with the same bits on any number
 of threads: that solve is compiled without fastmath and its dot products are summed in fixed
@@ -46,6 +46,7 @@ import numpy as np
 
 from ._jit import exact, exact_parallel, parallel, prange, serial
 from ._sync import barrier, counter
+from .amg import ruge_stuben_levels, sort_rows, sorted_matrix
 from .kernels import kernel_w
 from .operators import DUMMY, FLUID
 
@@ -790,24 +791,20 @@ class Hierarchy:
         import scipy.sparse as sp
 
         n = indptr.shape[0] - 1
-        # a copy: scipy may share ``vals`` but not the (down-cast) column indices, and sorting
-        # would then permute the caller's values under its columns
-        a = sp.csr_matrix((vals.copy(), cols.copy(), indptr.copy()), shape=(n, n))
-        a.sort_indices()
+        # a sorted copy, with int32 indices (the caller's arrays are left as they are)
+        a = sorted_matrix(indptr, cols, vals)
         if multigrid and n > self.MAX_COARSE:
-            import pyamg
-
-            ml = pyamg.ruge_stuben_solver(a, max_coarse=self.MAX_COARSE, keep=False)
-            levels = ml.levels
+            # pyamg's ruge_stuben_solver(a, max_coarse=MAX_COARSE), bit for bit, row-parallel
+            levels = ruge_stuben_levels(a, self.MAX_COARSE)
         else:
             levels = []
         self.n_levels = max(len(levels), 1)
         self._rooms = {}
-        a_mats = [sp.csr_matrix((0, 0))] + [lv.A.tocsr() for lv in levels[1:]]
-        p_mats = [lv.P.tocsr() for lv in levels[:-1]] or [sp.csr_matrix((0, 0))]
-        r_mats = [lv.R.tocsr() for lv in levels[:-1]] or [sp.csr_matrix((0, 0))]
+        a_mats = [sp.csr_matrix((0, 0))] + [lv[0] for lv in levels[1:]]
+        p_mats = [lv[1] for lv in levels[:-1]] or [sp.csr_matrix((0, 0))]
+        r_mats = [lv[2] for lv in levels[:-1]] or [sp.csr_matrix((0, 0))]
         for m in a_mats + p_mats + r_mats:
-            m.sort_indices()
+            sort_rows(m)
         self.a = _flatten(a_mats)
         self.p = _flatten(p_mats)
         self.r = _flatten(r_mats)
