@@ -164,7 +164,7 @@ def _canonical(ap, aj):
 
 
 @exact_parallel
-def _strong_values(sp, sj, splitting, ap, aj, ax, a_canonical, team):
+def _strong_values(sp, sj, splitting, ap, aj, ax, a_canonical, where, stamp, team):
     """The strong pattern that modified classical interpolation uses, with A's values on it.
 
     pyamg (``classical_interpolation``) drops a strong F-F connection i -> j unless j depends
@@ -172,7 +172,8 @@ def _strong_values(sp, sj, splitting, ap, aj, ax, a_canonical, team):
     an F-point counts as such a connection, as there), then copies A's values onto what is
     left by scipy's element-wise product with a pattern of ones: 1.0 * a_ij, exact zeros
     dropped, each row in the pattern's order if both are in canonical order and reversed
-    otherwise (scipy's linked-list path). Returns (indptr, indices, data)."""
+    otherwise (scipy's linked-list path). ``where`` and ``stamp`` (-1, one row per thread)
+    are left as found. Returns (indptr, indices, data)."""
     n = sp.shape[0] - 1
     n_blocks = (n + BLOCK_ROWS - 1) // BLOCK_ROWS
     keep = np.ones(sj.shape[0], np.bool_)
@@ -180,8 +181,7 @@ def _strong_values(sp, sj, splitting, ap, aj, ax, a_canonical, team):
     value = np.zeros(sj.shape[0])
     unsorted = np.zeros(n_blocks, np.bool_)
     queue = np.zeros(2, np.int64)
-    where = np.full((team, n), -1, np.int64)
-    stamp = np.full((team, n), -1, np.int64)   # stamp[t, c] == row: c is a strong C of row
+    # where[t, j]: j's place in A's row; stamp[t, c] == row: c is a strong C-point of row
     for t in prange(team):
         b = atomic_add(queue, 0, 1)
         while b < n_blocks:
@@ -217,6 +217,8 @@ def _strong_values(sp, sj, splitting, ap, aj, ax, a_canonical, team):
                             count[row + 1] += 1
                 for jj in range(ap[row], ap[row + 1]):
                     where[t, aj[jj]] = -1
+                for ii in range(sp[row], sp[row + 1]):
+                    stamp[t, sj[ii]] = -1
             b = atomic_add(queue, 0, 1)
     reverse = not a_canonical or unsorted.any()
     vp = _indptr(count, sp)
@@ -242,7 +244,7 @@ def _signof(a):
 
 
 @exact_parallel
-def _interpolation(ap, aj, ax, sp, sj, sx, splitting, team, width):
+def _interpolation(ap, aj, ax, sp, sj, sx, splitting, column, team, width):
     """Modified classical interpolation, pyamg's ``rs_classical_interpolation_pass1`` and
     ``pass2`` (``modified=True``); ``sx`` holds A's entries on the strong pattern, ``width``
     its longest row. A C-point takes its coarse value; an F-point i takes
@@ -254,7 +256,8 @@ def _interpolation(ap, aj, ax, sp, sj, sx, splitting, team, width):
     row k is read once into a table of its entries in i's strong C columns, and the inner sum,
     which does not depend on j, is formed once. Every sum keeps pyamg's order, so the values
     are its bits (A has no column twice in a row, so a first and a last match are the same).
-    Returns (indptr, coarse columns, values)."""
+    ``column`` (-1, one row per thread) is left as found. Returns (indptr, coarse columns,
+    values)."""
     n = ap.shape[0] - 1
     n_blocks = (n + BLOCK_ROWS - 1) // BLOCK_ROWS
     count = np.zeros(n + 1, np.int64)
@@ -272,7 +275,7 @@ def _interpolation(ap, aj, ax, sp, sj, sx, splitting, team, width):
     pj = np.empty(nnz, aj.dtype)
     px = np.empty(nnz)
     queue = np.zeros(1, np.int64)
-    column = np.full((team, n), -1, np.int64)    # column[t, j]: j's place among i's strong C
+    # column[t, j]: j's place among i's strong C-points
     c_at = np.empty((team, width), np.int64)     # where i's strong C-points sit in S
     f_at = np.empty((team, width), np.int64)     # where its strong F-points k sit in S
     a_kc = np.zeros((team, width, width))        # a_kj for each such k and strong C j of i
@@ -351,14 +354,10 @@ def _interpolation(ap, aj, ax, sp, sj, sx, splitting, team, width):
 
 
 @exact_parallel
-def _matmat(ap, aj, ax, bp, bj, bx, n_col, team):
-    """C = A B as scipy's ``csr_matmat`` forms it: row i sums a_ij b_jk over A's row in order,
-    its columns in the order that scipy's linked list leaves them (the latest new column
-    first), exact zeros dropped. Returns (indptr, indices, data)."""
+def _reach(ap, aj, bp):
+    """Row offsets of a room for A B: each row at the sum of its B rows' lengths, a bound of
+    its entries that needs no pass over B's columns."""
     n = ap.shape[0] - 1
-    n_blocks = (n + BLOCK_ROWS - 1) // BLOCK_ROWS
-    # room for each row at the sum of its B rows' lengths, a bound of its entries that costs
-    # no pass over B's columns; only the pages written are ever touched
     bound = np.zeros(n + 1, np.int64)
     for i in prange(n):
         r = 0
@@ -366,15 +365,23 @@ def _matmat(ap, aj, ax, bp, bj, bx, n_col, team):
             j = aj[jj]
             r += np.int64(bp[j + 1]) - np.int64(bp[j])
         bound[i + 1] = r
-    total_bound = _offsets(bound)
-    nxt = np.full((team, n_col), -1, np.int64)
-    sums = np.zeros((team, n_col))
-    queue = np.zeros(3, np.int64)
-    cj = np.empty(total_bound, aj.dtype)
-    cx = np.empty(total_bound)
+    _offsets(bound)
+    return bound
+
+
+@exact_parallel
+def _matmat(ap, aj, ax, bp, bj, bx, bound, room_j, room_x, nxt, sums, team):
+    """C = A B as scipy's ``csr_matmat`` forms it: row i sums a_ij b_jk over A's row in order,
+    its columns in the order that scipy's linked list leaves them (the latest new column
+    first), exact zeros dropped. Row i is formed in the room at ``bound[i]`` (:func:`_reach`)
+    and then packed. ``nxt`` (-1) and ``sums`` (0), one row per thread, are left as found.
+    Returns (indptr, indices, data)."""
+    n = ap.shape[0] - 1
+    n_blocks = (n + BLOCK_ROWS - 1) // BLOCK_ROWS
+    queue = np.zeros(2, np.int64)
     count = np.zeros(n + 1, np.int64)
     for t in prange(team):
-        b = atomic_add(queue, 1, 1)
+        b = atomic_add(queue, 0, 1)
         while b < n_blocks:
             for i in range(b * BLOCK_ROWS, min(n, (b + 1) * BLOCK_ROWS)):
                 head = -2
@@ -392,32 +399,45 @@ def _matmat(ap, aj, ax, bp, bj, bx, n_col, team):
                 q = bound[i]
                 for _ in range(length):
                     if sums[t, head] != 0.0:
-                        cj[q] = head
-                        cx[q] = sums[t, head]
+                        room_j[q] = head
+                        room_x[q] = sums[t, head]
                         q += 1
                     temp = head
                     head = nxt[t, head]
                     nxt[t, temp] = -1
                     sums[t, temp] = 0.0
                 count[i + 1] = q - bound[i]
-            b = atomic_add(queue, 1, 1)
+            b = atomic_add(queue, 0, 1)
     cp = _indptr(count, ap)
-    if cp[n] == total_bound:
-        return cp, cj, cx
-    # exact cancellations (rare): close the gaps
-    dj = np.empty(cp[n], aj.dtype)
-    dx = np.empty(cp[n])
+    cj = np.empty(cp[n], room_j.dtype)
+    cx = np.empty(cp[n])
     for t in prange(team):
-        b = atomic_add(queue, 2, 1)
+        b = atomic_add(queue, 1, 1)
         while b < n_blocks:
             for i in range(b * BLOCK_ROWS, min(n, (b + 1) * BLOCK_ROWS)):
                 lo = np.int64(cp[i])
                 src = bound[i]
                 for q in range(np.int64(cp[i + 1]) - lo):
-                    dj[lo + q] = cj[src + q]
-                    dx[lo + q] = cx[src + q]
-            b = atomic_add(queue, 2, 1)
-    return cp, dj, dx
+                    cj[lo + q] = room_j[src + q]
+                    cx[lo + q] = room_x[src + q]
+            b = atomic_add(queue, 1, 1)
+    return cp, cj, cx
+
+
+# Work rooms of the products, kept between hierarchies: a fresh room of tens of MB each time
+# costs its page faults, which the kernel takes one at a time for both threads.
+_ROOMS: dict = {}
+
+
+def _room(name, shape, dtype, fill):
+    """A cached array of at least ``shape`` (as it was left, or ``fill`` when new)."""
+    have = _ROOMS.get((name, np.dtype(dtype).str))
+    if have is None or any(h < s for h, s in zip(have.shape, shape)):
+        grown = tuple(max(s, h) for s, h in zip(shape, have.shape)) if have is not None \
+            else tuple(shape)
+        have = np.full(grown, fill, dtype=dtype)
+        _ROOMS[(name, np.dtype(dtype).str)] = have
+    return have
 
 
 @exact
@@ -482,7 +502,7 @@ def sorted_matrix(indptr, cols, vals):
         a.sort_indices()
         return a
     a = sp.csr_matrix((out_x, out_ix, out_ip), shape=(n, n))
-    a.has_sorted_indices = True
+    a.has_canonical_format = True
     return a
 
 
@@ -512,14 +532,20 @@ def _csr(ip, ix, x, shape):
 
 def _product(a, b, team):
     """a @ b for csr arrays, as scipy forms it (:func:`_matmat`)."""
-    ip, ix, x = _matmat(_u(a.indptr), _u(a.indices), a.data, _u(b.indptr), _u(b.indices),
-                        b.data, b.shape[1], team)
+    ap, aj, bp, bj = _u(a.indptr), _u(a.indices), _u(b.indptr), _u(b.indices)
+    bound = _reach(ap, aj, bp)
+    room_j = _room("j", (int(bound[-1]),), aj.dtype, 0)
+    room_x = _room("x", (int(bound[-1]),), np.float64, 0.0)
+    nxt = _room("next", (team, b.shape[1]), np.int64, -1)
+    sums = _room("sums", (team, b.shape[1]), np.float64, 0.0)
+    ip, ix, x = _matmat(ap, aj, a.data, bp, bj, b.data, bound, room_j, room_x, nxt, sums, team)
     return _csr(ip, ix, x, (a.shape[0], b.shape[1]))
 
 
-def _coarsen(A, team):
+def _coarsen(A, team, canonical):
     """One level of pyamg's ``_extend_hierarchy``: (P, R, A_c) of the csr array A, or None
-    where the splitting makes every point coarse or every point fine (pyamg stops there)."""
+    where the splitting makes every point coarse or every point fine (pyamg stops there).
+    ``canonical``: whether A's rows are strictly ascending."""
     from pyamg import amg_core
 
     n = A.shape[0]
@@ -532,10 +558,13 @@ def _coarsen(A, team):
     n_coarse = int(np.sum(splitting))
     if n_coarse == n or n_coarse == 0:
         return None
-    v_p, v_j, v_x = _strong_values(s_p, s_j, splitting, ap, aj, A.data, _canonical(ap, aj),
-                                   team)
+    where = _room("where", (team, n), np.int64, -1)
+    stamp = _room("stamp", (team, n), np.int64, -1)
+    v_p, v_j, v_x = _strong_values(s_p, s_j, splitting, ap, aj, A.data, canonical, where,
+                                   stamp, team)
     width = int(np.diff(v_p).max()) if n else 0
-    p_p, p_j, p_x = _interpolation(ap, aj, A.data, v_p, v_j, v_x, splitting, team, width)
+    p_p, p_j, p_x = _interpolation(ap, aj, A.data, v_p, v_j, v_x, splitting, where, team,
+                                   width)
     P = _csr(p_p, p_j, p_x, (n, n_coarse))
     R = P.T.tocsr()
     return P, R, _product(_product(R, A, team), P, team)
@@ -550,8 +579,9 @@ def ruge_stuben_levels(a, max_coarse, max_levels=30):
     scipy sums such duplicates in some of pyamg's steps and not in others."""
     import scipy.sparse as sp
 
+    canonical = a.has_canonical_format     # set by sorted_matrix, checked by scipy otherwise
     A = sp.csr_array(a)
-    if not _canonical(_u(A.indptr), _u(A.indices)):
+    if not canonical:
         import pyamg
 
         ml = pyamg.ruge_stuben_solver(a, max_coarse=max_coarse, max_levels=max_levels)
@@ -562,12 +592,13 @@ def ruge_stuben_levels(a, max_coarse, max_levels=30):
         while len(levels) + 1 < max_levels and A.shape[0] > max_coarse:
             if A.shape[0] < PARALLEL_ROWS and numba.get_num_threads() > 1:
                 numba.set_num_threads(1)   # a region of one thread wakes no other
-            coarse = _coarsen(A, numba.get_num_threads())
+            coarse = _coarsen(A, numba.get_num_threads(), canonical)
             if coarse is None:
                 break
             P, R, A_c = coarse
             levels.append((A, P, R))
             A = A_c
+            canonical = _canonical(_u(A.indptr), _u(A.indices))
     finally:
         numba.set_num_threads(threads)
     levels.append((A, None, None))
