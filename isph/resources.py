@@ -7,8 +7,8 @@ solitary wave's volume sqrt(16 a d^3 / 3), over dr^2; walls and dummies are thre
 spacing dr along every face.
 
 Memory: a fixed part for Python, Numba, scipy, pyamg and xarray (and the JIT compile of the
-kernels, which with an empty cache peaks near 600 MB: 580 MB measured for a 2000-particle
-run in CI), plus ``BYTES_PER_PARTICLE`` for the step's arrays (the neighbour list of some
+kernels, which with an empty cache peaks near 600-710 MB: 580 MB measured for a 2000-particle
+run in CI, 707 MB since the AMG setup's kernels of :mod:`isph.amg` compile too), plus ``BYTES_PER_PARTICLE`` for the step's arrays (the neighbour list of some
 20-30 neighbours, the Eq. 17 coefficients, the PPE matrix and its multigrid hierarchy), plus the snapshots (6 float64 arrays per
 snapshot, held twice: in the record and in the Dataset written), plus the per-step records.
 Calibrated against the peak RSS (``resource.getrusage``) of 1:1-slope runs at a/d = 0.3 on
@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 from .parameters import Scene, SceneError
 
-BASE_BYTES = 700e6
+BASE_BYTES = 800e6
 BYTES_PER_PARTICLE = 2500.0
 BYTES_PER_STEP = 400.0        # seven per-step records, as Python floats and then arrays
 BYTES_PER_OUTPUT = 400.0
