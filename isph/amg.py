@@ -41,14 +41,6 @@ PARALLEL_ROWS = 4096
 
 
 @exact
-def _offsets(count):
-    """Running sum: count[i + 1] (entries of row i) -> row offsets, in place; the total."""
-    for i in range(count.shape[0] - 1):
-        count[i + 1] += count[i]
-    return count[-1]
-
-
-@exact
 def _indptr(count, dtype_like):
     """Row offsets of the row counts count[1:], in the index type of ``dtype_like``."""
     ptr = np.empty(count.shape[0], dtype_like.dtype)
@@ -358,15 +350,14 @@ def _reach(ap, aj, bp):
     """Row offsets of a room for A B: each row at the sum of its B rows' lengths, a bound of
     its entries that needs no pass over B's columns."""
     n = ap.shape[0] - 1
-    bound = np.zeros(n + 1, np.int64)
+    reach = np.zeros(n + 1, np.int64)
     for i in prange(n):
         r = 0
         for jj in range(ap[i], ap[i + 1]):
             j = aj[jj]
             r += np.int64(bp[j + 1]) - np.int64(bp[j])
-        bound[i + 1] = r
-    _offsets(bound)
-    return bound
+        reach[i + 1] = r
+    return _indptr(reach, reach)
 
 
 @exact_parallel

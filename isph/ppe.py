@@ -24,8 +24,8 @@ The matrix is an M-matrix (positive diagonal, non-positive off-diagonals, weakly
 dominant rows) but not symmetric, because the dummy mapping adds wall columns to fluid rows
 only. It is solved by BiCGSTAB written in Numba, preconditioned by one V-cycle of classical
 (Ruge-Stueben) algebraic multigrid: :mod:`isph.amg` builds pyamg's hierarchy (coarse grids,
-interpolation) bit for bit with the threads in use, and the cycle runs here, with two damped-Jacobi sweeps on each level and a dense inverse on the
-coarsest. Jacobi keeps every stage a parallel gather. From TEAM_ROWS rows on, the threads
+interpolation) bit for bit with the threads in use, and the cycle runs here, with two
+damped-Jacobi sweeps on each level and a dense inverse on the coarsest. Jacobi keeps every stage a parallel gather. From TEAM_ROWS rows on, the threads
 solve as a team in one parallel region, meeting at barriers, with the same bits on any number
 of threads: that solve is compiled without fastmath and its dot products are summed in fixed
 blocks. Smaller systems are solved on one thread. The iteration
@@ -791,10 +791,10 @@ class Hierarchy:
         import scipy.sparse as sp
 
         n = indptr.shape[0] - 1
-        # a sorted copy, with int32 indices (the caller's arrays are left as they are)
-        a = sorted_matrix(indptr, cols, vals)
         if multigrid and n > self.MAX_COARSE:
-            # pyamg's ruge_stuben_solver(a, max_coarse=MAX_COARSE), bit for bit, row-parallel
+            # a sorted copy, with int32 indices (the caller's arrays are left as they are), and
+            # pyamg's ruge_stuben_solver(a, max_coarse=MAX_COARSE) of it, bit for bit
+            a = sorted_matrix(indptr, cols, vals)
             levels = ruge_stuben_levels(a, self.MAX_COARSE)
         else:
             levels = []
