@@ -206,3 +206,83 @@ def wet_walls(x, z, kind, start, index, radius):
                 out[i] = True
                 break
     return out
+
+
+@parallel
+def velocity_filter(x, z, u, w, kind, start, index, volume, h, eps):
+    """A particle-scale velocity filter (not the paper's; the ``velocity_filter`` option),
+    applied to the corrected velocity [m/s] of every FLUID particle:
+
+        u_i <- u_i + eps sum_j V_j W_ij (u_j - u_i - (r_j - r_i) . grad u_i)
+
+    over FLUID neighbours j, V_j = ``volume`` (m / rho_ref), grad u_i the kernel-corrected
+    velocity gradient of the same fluid neighbours (the B_i of
+    :func:`corrected_pressure_gradient`). It moves each velocity towards its neighbours' kernel
+    average with its local linear part taken out, so that a linear velocity field (a uniform
+    current, a shear, a tongue thinning along a slope) is left exactly as it is, while a
+    mode a few spacings long is damped by about eps a step and a wave of wavenumber k only by
+    about eps (k h)^2 a step (README, "The new lead"). Where B_i is near-singular (|det| <= 0.1: water
+    one or two particles thick) the gradient is taken as zero and the plain average acts.
+    Walls and dummies keep their values.
+    """
+    n = x.shape[0]
+    dux = np.zeros(n)
+    duz = np.zeros(n)
+    dwx = np.zeros(n)
+    dwz = np.zeros(n)
+    for i in prange(n):
+        if kind[i] != FLUID:
+            continue
+        b11 = 0.0
+        b12 = 0.0
+        b21 = 0.0
+        b22 = 0.0
+        sux = 0.0
+        suz = 0.0
+        swx = 0.0
+        swz = 0.0
+        for k in range(start[i], start[i + 1]):
+            j = index[k]
+            if kind[j] != FLUID:
+                continue
+            dx = x[i] - x[j]
+            dz = z[i] - z[j]
+            gx, gz = grad_w(dx, dz, h)
+            gx *= volume
+            gz *= volume
+            b11 -= gx * dx
+            b12 -= gx * dz
+            b21 -= gz * dx
+            b22 -= gz * dz
+            du = u[j] - u[i]
+            dw = w[j] - w[i]
+            sux += gx * du
+            suz += gz * du
+            swx += gx * dw
+            swz += gz * dw
+        det = b11 * b22 - b12 * b21
+        if abs(det) <= 0.1:
+            continue
+        dux[i] = (b22 * sux - b12 * suz) / det
+        duz[i] = (-b21 * sux + b11 * suz) / det
+        dwx[i] = (b22 * swx - b12 * swz) / det
+        dwz[i] = (-b21 * swx + b11 * swz) / det
+    u_out = u.copy()
+    w_out = w.copy()
+    for i in prange(n):
+        if kind[i] != FLUID:
+            continue
+        su = 0.0
+        sw = 0.0
+        for k in range(start[i], start[i + 1]):
+            j = index[k]
+            if kind[j] != FLUID:
+                continue
+            ex = x[j] - x[i]
+            ez = z[j] - z[i]
+            wk = volume * kernel_w(math.sqrt(ex * ex + ez * ez), h)
+            su += wk * (u[j] - u[i] - dux[i] * ex - duz[i] * ez)
+            sw += wk * (w[j] - w[i] - dwx[i] * ex - dwz[i] * ez)
+        u_out[i] = u[i] + eps * su
+        w_out[i] = w[i] + eps * sw
+    return u_out, w_out

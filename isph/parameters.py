@@ -87,6 +87,9 @@ KEYS = {
                         "wet wall particles at the waterline (kernel sum below beta rho_ref): a "
                         "PPE row of Eq. 17 (paper) or the hydrostatic extrapolation of their "
                         "fluid neighbours (Adami et al. 2012, not the paper's)"),
+    "velocity_filter": ("-", "0 <= velocity_filter <= 1", 0.0,
+                        "eps of a particle-scale velocity filter that leaves linear velocity "
+                        "fields alone (not the paper's; see README); 0: none"),
     "perturbation.amplitude": ("-", "0 <= amplitude <= 0.1", 0.0,
                                "initial fluid positions moved by independent uniform noise of "
                                "+-amplitude dr in x and z (a member of an ensemble, not the "
@@ -134,6 +137,7 @@ class Scene:
     free_surface_gradient: str = "doubled"
     density_relaxation: float = 0.0
     waterline_walls: str = "ppe"
+    velocity_filter: float = 0.0
     perturbation: float = 0.0
     perturbation_seed: int = 0
     ppe_solver: str = "amg"
@@ -163,6 +167,8 @@ class Scene:
                        "crest_x": d["crest_x"]}
         if d["paddle"]:  # absent: a fixed end wall (a default scene's dict is unchanged)
             out["wave"].update(paddle=True, paddle_tail=d["paddle_tail"])
+        if d["velocity_filter"] > 0:  # absent: no filter (a default scene's dict is unchanged)
+            out["velocity_filter"] = d["velocity_filter"]
         if d["perturbation"] > 0:  # absent: the lattice (a default scene's dict is unchanged)
             out["perturbation"] = {"amplitude": d["perturbation"], "seed": d["perturbation_seed"]}
         out["ppe"] = {"solver": d["ppe_solver"], "rtol": d["ppe_rtol"], "max_iter": d["ppe_max_iter"]}
@@ -324,6 +330,8 @@ def scene_from_dict(raw: dict) -> Scene:
                          KEYS["density_relaxation"][1], lo=0, hi=1)
     waterline_walls = _choice("waterline_walls", raw.get("waterline_walls", "ppe"),
                               WATERLINE_WALLS)
+    velocity_filter_eps = _number("velocity_filter", raw.get("velocity_filter", 0.0),
+                                  KEYS["velocity_filter"][1], lo=0, hi=1)
     noise = _section(raw, "perturbation", ("amplitude", "seed"))
     perturbation = _number("perturbation.amplitude", noise.get("amplitude", 0.0),
                            KEYS["perturbation.amplitude"][1], lo=0, hi=0.1)
@@ -346,7 +354,8 @@ def scene_from_dict(raw: dict) -> Scene:
                  output_interval=output_interval, beta=beta, h_over_dr=h_over_dr,
                  viscosity=viscosity, density=density, gravity=gravity,
                  free_surface_gradient=surface_gradient, density_relaxation=relaxation,
-                 waterline_walls=waterline_walls, perturbation=perturbation,
+                 waterline_walls=waterline_walls, velocity_filter=velocity_filter_eps,
+                 perturbation=perturbation,
                  perturbation_seed=seed, ppe_solver=solver,
                  ppe_rtol=rtol, ppe_max_iter=max_iter, name=name)
 

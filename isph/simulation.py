@@ -66,6 +66,7 @@ def constants_for(scene: Scene, mass: float) -> Constants:
                      corrected_surface_gradient=scene.free_surface_gradient == "corrected",
                      density_relaxation=scene.density_relaxation,
                      extrapolated_waterline_walls=scene.waterline_walls == "extrapolated",
+                     velocity_filter=scene.velocity_filter,
                      dr=scene.dr)
 
 

@@ -20,6 +20,11 @@ A third, ``waterline_walls = "extrapolated"``, gives the wet wall particles at t
 neighbours as their PPE row (Adami, Hu & Adams 2012) instead of Eq. 17; with the other two it
 holds still water in a flat flume (README, "Still water over 10 s").
 
+A fourth, ``velocity_filter = eps > 0``, moves each corrected fluid velocity towards its fluid
+neighbours' kernel average with its local linear part taken out
+(:func:`isph.operators.velocity_filter`), before the positions are moved: a damping of
+particle-scale modes that leaves linear velocity fields alone.
+
 A scene with ``wave.paddle`` has a piston paddle as its left end wall (``work.paddle``, an
 :class:`isph.scenes.Paddle`): its wall and dummy particles move in the prediction at the
 paddle's mid-step velocity and carry that velocity, so that the viscous term sees a moving
@@ -38,8 +43,8 @@ from ._jit import exact
 from .kernels import SUPPORT, kernel_w
 from .neighbours import neighbour_list
 from .operators import (FLUID, WALL, corrected_pressure_gradient, density_summation,
-                        laplacian_coefficients, pressure_gradient, viscous_acceleration,
-                        wet_walls)
+                        laplacian_coefficients, pressure_gradient, velocity_filter,
+                        viscous_acceleration, wet_walls)
 from .scenes import Flume, Particles
 
 
@@ -62,6 +67,7 @@ class Constants:
     corrected_surface_gradient: bool = False
     density_relaxation: float = 0.0
     extrapolated_waterline_walls: bool = False
+    velocity_filter: float = 0.0  # eps of operators.velocity_filter (0: none, the paper's)
     dr: float | None = None   # initial particle spacing [m] (sizes the neighbour search)
 
 
@@ -127,6 +133,18 @@ def corrected_velocity_and_positions(x, z, u, w, u_star, w_star, gx, gz, fluid, 
             x_new[i] = x[i] + 0.5 * (u_new[i] + u[i]) * dt
             z_new[i] = z[i] + 0.5 * (w_new[i] + w[i]) * dt
     return u_new, w_new, x_new, z_new
+
+
+@exact
+def moved_positions(x, z, u, w, u_new, w_new, fluid, dt):
+    """r^(n+1) = r^n + (u^n + u^(n+1)) dt / 2 (Eq. 13) for fluid; the others keep their place."""
+    x_new = x.copy()
+    z_new = z.copy()
+    for i in range(x.shape[0]):
+        if fluid[i]:
+            x_new[i] = x[i] + 0.5 * (u_new[i] + u[i]) * dt
+            z_new[i] = z[i] + 0.5 * (w_new[i] + w[i]) * dt
+    return x_new, z_new
 
 
 def reference_density(mass, dr, h):
@@ -262,6 +280,10 @@ def advance(state: Particles, c: Constants, dt: float, flume: Flume,
     # 7. Positions, Eq. 13: trapezoidal in the old and new velocities.
     u_new, w_new, x_new, z_new = corrected_velocity_and_positions(x, z, u, w, u_star, w_star,
                                                                   gx, gz, fluid, dt)
+    if c.velocity_filter > 0.0:  # 6b. the velocity filter (an option), then Eq. 13 again
+        u_new, w_new = velocity_filter(x_star, z_star, u_new, w_new, kind, start_s, index_s,
+                                       c.mass / c.rho_ref, c.h, c.velocity_filter)
+        x_new, z_new = moved_positions(x, z, u, w, u_new, w_new, fluid, dt)
     left_x = left_u = 0.0
     if paddle is not None:  # the paddle where the prediction put it, at its own velocity
         x_new[paddle.mask] = x_star[paddle.mask]

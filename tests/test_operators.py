@@ -3,8 +3,10 @@ import numpy as np
 import pytest
 
 from isph.neighbours import neighbour_list
-from isph.operators import (FLUID, apply_laplacian, corrected_pressure_gradient,
-                            density_summation, laplacian_coefficients, pressure_gradient)
+from isph.kernels import kernel_w
+from isph.operators import (FLUID, WALL, apply_laplacian, corrected_pressure_gradient,
+                            density_summation, laplacian_coefficients, pressure_gradient,
+                            velocity_filter)
 
 DR = 0.02
 H = 1.2 * DR
@@ -75,3 +77,50 @@ def test_corrected_gradient_is_exact_for_linear_field_on_disordered_particles(rn
     assert inside.sum() > 5
     assert gx[inside] == pytest.approx(50.0 / RHO0, rel=1e-9)
     assert gz[inside] == pytest.approx(-30.0 / RHO0, rel=1e-9)
+
+
+def test_velocity_filter_leaves_a_linear_field_alone_on_disordered_particles(rng):
+    # The filter takes each velocity's local linear part out before averaging, so a linear
+    # field (a uniform current with shear and strain) comes back to round-off: in the
+    # interior, at a free surface with half support, and among wall particles, which it must
+    # neither read nor change.
+    x, z, _, _ = lattice(jitter=0.3, rng=rng)
+    keep = z < 0.03
+    x, z = x[keep], z[keep]
+    kind = np.where(z < -0.15, WALL, FLUID).astype(np.int8)
+    start, index = neighbour_list(x, z, 2 * H)
+    u = 0.3 + 2.0 * x - 1.5 * z
+    w = -0.1 + 0.7 * x + 4.0 * z
+    u[kind == WALL] = 5.0   # walls hold a velocity of their own that must not leak in
+    w[kind == WALL] = -5.0
+    uf, wf = velocity_filter(x, z, u, w, kind, start, index, DR * DR, H, 0.5)
+    fluid = kind == FLUID
+    # away from the cloud's side edges, whose corners have a quarter of the support and a
+    # near-singular B (there the plain average acts, as documented)
+    inside = fluid & (np.abs(x) < 0.15)
+    assert inside.sum() > 120 and (inside & (z > 0.0)).sum() > 10
+    assert np.abs(uf - u)[inside].max() < 1e-12
+    assert np.abs(wf - w)[inside].max() < 1e-12
+    assert np.array_equal(uf[~fluid], u[~fluid]) and np.array_equal(wf[~fluid], w[~fluid])
+
+
+def test_velocity_filter_damps_the_checkerboard_mode_by_its_lattice_sum():
+    # u = U (-1)^(i+k) on a square lattice: u_j - u_i is -2 u_i for the neighbours an odd
+    # number of steps away and 0 for the others, and its corrected gradient is 0 by symmetry
+    # (offsets e and -e have the same parity). So each interior velocity is multiplied by
+    # 1 - 2 eps sum_odd dr^2 W(|e|), the sum over the odd lattice offsets within 2h, here
+    # computed on its own from the kernel. On the filter that is 1 - 0.94 eps.
+    n = 21
+    x, z, _, interior = lattice(n)
+    i, k = np.meshgrid(np.arange(n), np.arange(n))
+    sign = np.where((i + k).ravel() % 2 == 0, 1.0, -1.0)
+    kind = np.full(x.size, FLUID, np.int8)
+    start, index = neighbour_list(x, z, 2 * H)
+    eps = 0.2
+    uf, wf = velocity_filter(x, z, 0.01 * sign, -0.02 * sign, kind, start, index, DR * DR, H, eps)
+    odd = sum(DR * DR * kernel_w(float(np.hypot(a, b)) * DR, H)
+              for a in range(-3, 4) for b in range(-3, 4) if (a + b) % 2)
+    factor = 1.0 - 2.0 * eps * odd
+    assert 0.4 < odd < 0.5
+    assert uf[interior] == pytest.approx(factor * 0.01 * sign[interior], rel=1e-9)
+    assert wf[interior] == pytest.approx(factor * -0.02 * sign[interior], rel=1e-9)

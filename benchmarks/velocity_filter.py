@@ -1,0 +1,169 @@
+"""The velocity filter (scene key ``velocity_filter``, not the paper's): what its strength eps
+does to still water, to the solitary wave and to the run-up, at dr = 0.02 m, d = 0.2 m.
+
+Each variant is run on five scenes (issue 7's measures), one thread a run, two runs at a time:
+
+- ``flat``: still water in the flat flume for T s (default 10), every fluid particle moved by
+  +-0.1 dr of noise at t = 0 (``perturbation``, seed 1), because the flume's perfect lattice
+  hides the modes that any disorder starts (README, "Why the slopes drift"): largest and mean
+  displacement from t = 0 [dr], bed pressure over rho g d at t = T (the mean of the bed's wall
+  particles 3 dr and more from the end walls, issue 7's measure, and in parentheses the
+  pressure at the bed face read from the water: the mean pressures of the two fluid rows above
+  the bed, extrapolated linearly to z = 0), fluid volume sum m / rho against t = 0;
+- ``slope``: still water against the 1:1 slope for T s, on the lattice: the displacements from
+  t = 1 s, once the lattice has settled into the staircase at the face (issue 7's measure);
+- ``wave``: the study's propagation case (a/d = 0.3, 1 s, isph.study.convergence_scene): crest
+  error E = |H - a| / a, mean and max over t > 0, and the crest speed against sqrt(g (d + a))
+  (a line through the crest gauge's positions from 0.1 s);
+- ``test5`` and ``test21``: Table 2's 1:1 and vertical-wall cases at a/d = 0.4 with the study's
+  settings (config.yaml ``runup``), two members each (``perturbation`` 0.001 dr, seeds 1 and
+  2, 20 um: the run-up's sensitivity to its start, README "Run-up ensembles"): the gauge's
+  largest R/d.
+
+    python benchmarks/velocity_filter.py [--eps 0 0.05 0.1 0.2] [--t-still 10] [--jobs 2]
+                                         [--only flat slope wave test5 test21] [--table FILE]
+
+The table is printed and written to FILE (default benchmarks/velocity_filter.txt) with the
+date, the git commit and the command.
+"""
+from __future__ import annotations
+
+import argparse
+import shlex
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from datetime import datetime, timezone
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+STILL = {"dr": 0.02, "depth": 0.2, "dt": 0.001}
+OPTIONS = {"free_surface_gradient": "corrected", "density_relaxation": 0.01,
+           "waterline_walls": "extrapolated"}
+TASKS = ("flat", "slope", "wave", "test5", "test21")
+
+
+def variants(eps_list):
+    """(label, scene keys): the paper's scheme, then the three options with each eps."""
+    out = [("the paper's scheme (the default)", {})]
+    for eps in eps_list:
+        keys = dict(OPTIONS)
+        if eps > 0:
+            keys["velocity_filter"] = eps
+        out.append((f"corrected, relaxation 0.01, waterline walls extrapolated, eps = {eps:g}",
+                    keys))
+    return out
+
+
+def _still(keys, structure, t_end, noise):
+    from isph import scene_from_dict
+    from isph.operators import FLUID, WALL
+    from isph.simulation import simulate
+
+    raw = {**STILL, **keys, "structure": structure, "t_end": t_end, "snapshots": [0.0, 1.0]}
+    if noise:
+        raw["perturbation"] = {"amplitude": noise, "seed": 1}
+    rec, st, fl = simulate(scene_from_dict(raw))
+    f = st.kind == FLUID
+    k = 0 if structure == "none" else 1
+    disp = np.hypot(st.x[f] - rec.snapshots["x"][k][f], st.z[f] - rec.snapshots["z"][k][f]) / STILL["dr"]
+    dr = STILL["dr"]
+    bed = (st.kind == WALL) & (st.z < 0) & (st.x > 3 * dr) & (st.x < fl.x_toe - 3 * dr)
+    volume = (st.mass / st.rho[f]).sum() / (st.mass / rec.snapshots["rho"][0][f]).sum() - 1
+    rho_g_d = 1000.0 * 9.81 * STILL["depth"]
+    # the pressure at the bed face z = 0 read from the water: the mean pressures of the two
+    # fluid rows above it (centres near dr/2 and 3 dr/2, the same x range), extrapolated
+    inner = f & (st.x > 3 * dr) & (st.x < fl.x_toe - 3 * dr)
+    rows = [inner & (np.abs(st.z - (k + 0.5) * dr) < 0.3 * dr) for k in (0, 1)]
+    (z1, p1), (z2, p2) = [(st.z[r].mean(), st.p[r].mean()) for r in rows]
+    face = p1 - (p2 - p1) / (z2 - z1) * z1
+    return (f"{disp.max():.2f} / {disp.mean():.3f} dr, bed {st.p[bed].mean() / rho_g_d:.3f} "
+            f"(water at the face {face / rho_g_d:.3f}), volume {volume:+.2%}"
+            + ("" if rec.status == "completed" else f", {rec.status}"))
+
+
+def _wave(keys):
+    from isph import scene_from_dict, theory
+    from isph.simulation import simulate
+    from isph.study import convergence_scene
+
+    cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
+    raw = {**convergence_scene(0.02, cfg["convergence"], cfg.get("scene_defaults")), **keys}
+    rec, _, _ = simulate(scene_from_dict(raw))
+    t, h = np.asarray(rec.time), np.asarray(rec.crest_elevation)
+    a, d = raw["wave"]["amplitude"], raw["depth"]
+    e = np.abs(h[t > 0] - a) / a
+    late = t >= 0.1
+    speed = np.polyfit(t[late], np.asarray(rec.crest_x)[late], 1)[0] / theory.celerity(a, d)
+    return (f"{np.nanmean(e):.1%} / {np.nanmax(e):.1%}, {speed - 1:+.1%}"
+            + ("" if rec.status == "completed" else f", {rec.status}"))
+
+
+def _runup(keys, test):
+    from isph import scene_from_dict
+    from isph.simulation import simulate
+    from isph.study import runup_scene
+
+    cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
+    case = next(c for c in cfg["runup"]["cases"] if c["test"] == test)
+    values = []
+    for seed in (1, 2):
+        raw = {**runup_scene(case, cfg["runup"], cfg.get("scene_defaults")), **keys,
+               "perturbation": {"amplitude": 0.001, "seed": seed}}
+        rec, _, _ = simulate(scene_from_dict(raw))
+        values.append(f"{np.nanmax(rec.runup) / case['d']:.3f}"
+                      + ("" if rec.status == "completed" else f" ({rec.status})"))
+    return ", ".join(values)
+
+
+def run_cell(keys, task, t_still):
+    from isph._jit import set_threads
+
+    set_threads(1)
+    if task == "flat":
+        return _still(keys, "none", t_still, 0.1)
+    if task == "slope":
+        return _still(keys, "1:1", t_still, 0.0)
+    if task == "wave":
+        return _wave(keys)
+    return _runup(keys, int(task[4:]))
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--eps", nargs="+", type=float, default=[0.0, 0.05, 0.1, 0.2])
+    ap.add_argument("--t-still", type=float, default=10.0, help="still-water runs [s]")
+    ap.add_argument("--jobs", type=int, default=2, help="runs at a time, one thread each")
+    ap.add_argument("--only", nargs="+", choices=TASKS, default=list(TASKS))
+    ap.add_argument("--no-paper", action="store_true", help="leave the paper's scheme out")
+    ap.add_argument("--table", default=str(ROOT / "benchmarks" / "velocity_filter.txt"))
+    given = sys.argv[1:] if argv is None else argv
+    args = ap.parse_args(given)
+    from isph.provenance import git_commit
+
+    rows = variants(args.eps)[1 if args.no_paper else 0:]
+    with ProcessPoolExecutor(args.jobs) as pool:
+        cells = {(label, task): pool.submit(run_cell, keys, task, args.t_still)
+                 for label, keys in rows for task in args.only}
+        results = {key: f.result() for key, f in cells.items()}
+    heads = {"flat": f"flat flume, +-0.1 dr noise, {args.t_still:g} s: max / mean displacement",
+             "slope": f"1:1 slope, {args.t_still:g} s (displacement from 1 s)",
+             "wave": "wave: E mean / max, speed",
+             "test5": "test 5 R/d, 2 members", "test21": "test 21 R/d, 2 members"}
+    lines = [f"# python {shlex.join(['benchmarks/velocity_filter.py'] + list(given))}",
+             f"# {datetime.now(timezone.utc).isoformat(timespec='seconds')}, isph at "
+             f"{git_commit()}, one thread a run, {args.jobs} at a time; dr = 0.02 m, d = 0.2 m",
+             "",
+             "| variant | " + " | ".join(heads[t] for t in args.only) + " |",
+             "| --- |" + " --- |" * len(args.only)]
+    for label, _ in rows:
+        lines.append(f"| {label} | " + " | ".join(results[(label, t)] for t in args.only) + " |")
+    text = "\n".join(lines) + "\n"
+    print(text, end="")
+    Path(args.table).write_text(text)
+
+
+if __name__ == "__main__":
+    main()
