@@ -84,3 +84,28 @@ def test_ten_seconds_of_still_water_hold_with_the_waterline_options(still_water_
     assert abs(ratio - 1.0) < 0.035
     # the surface stays one row: the flags of the last output are those of the first
     assert rec.n_free_surface[-1] >= 0.95 * rec.n_free_surface[0]
+
+
+# --- 10 s of disordered still water: the velocity filter (issue 7, not yet the default) -------
+
+@pytest.mark.slow
+def test_ten_seconds_of_disordered_still_water_hold_with_the_velocity_filter():
+    # The three options hold the flat flume only on its perfect lattice: with every particle
+    # moved by +-0.1 dr at t = 0 they drift by 15 dr in 10 s (benchmarks/velocity_filter.txt,
+    # eps = 0), the growing modes that any disorder starts (README, "Why the slopes drift").
+    # The velocity filter at eps = 0.1 damps them: measured 0.17 dr largest, 0.078 dr mean
+    # (mostly the noise relaxing onto the lattice), volume -0.02 %.
+    sc = scene(t_end=10.0, snapshots=[0.0], free_surface_gradient="corrected",
+               density_relaxation=0.01, waterline_walls="extrapolated", velocity_filter=0.1,
+               perturbation={"amplitude": 0.1, "seed": 1})
+    rec, state, flume = simulate(sc)
+    assert rec.status == "completed"
+    fluid = state.kind == FLUID
+    x0, z0 = rec.snapshots["x"][0][fluid], rec.snapshots["z"][0][fluid]
+    disp = np.hypot(state.x[fluid] - x0, state.z[fluid] - z0) / DR
+    volume = (state.mass / state.rho[fluid]).sum() / (state.mass / rec.snapshots["rho"][0][fluid]).sum() - 1
+    print(f"\ndisordered still water, filter 0.1, 10 s: largest displacement {disp.max():.2f} dr, "
+          f"mean {disp.mean():.3f} dr, volume {volume:+.2%}")
+    # issue 7's bounds: 0.5 dr and 0.5 %
+    assert disp.max() < 0.5
+    assert abs(volume) < 0.005
