@@ -22,6 +22,7 @@ Each variant is run on five scenes (issue 7's measures), one thread a run, two r
 
     python benchmarks/velocity_filter.py [--eps 0 0.05 0.1 0.2] [--t-still 10] [--jobs 2]
                                          [--only flat slope wave test5 test21] [--table FILE]
+                                         [--layout lines|lattice] [--no-paper]
 
 The table is printed and written to FILE (default benchmarks/velocity_filter.txt) with the
 date, the git commit and the command.
@@ -45,15 +46,18 @@ OPTIONS = {"free_surface_gradient": "corrected", "density_relaxation": 0.01,
 TASKS = ("flat", "slope", "wave", "test5", "test21")
 
 
-def variants(eps_list):
-    """(label, scene keys): the paper's scheme, then the three options with each eps."""
-    out = [("the paper's scheme (the default)", {})]
+def variants(eps_list, layout="lines"):
+    """(label, scene keys): the paper's scheme, then the three options with each eps; with
+    layout "lattice" every scene has solid_layout: lattice."""
+    extra = {} if layout == "lines" else {"solid_layout": layout}
+    out = [("the paper's scheme" + (" (the default)" if not extra else ", solid on the lattice"),
+            dict(extra))]
     for eps in eps_list:
-        keys = dict(OPTIONS)
+        keys = {**OPTIONS, **extra}
         if eps > 0:
             keys["velocity_filter"] = eps
-        out.append((f"corrected, relaxation 0.01, waterline walls extrapolated, eps = {eps:g}",
-                    keys))
+        out.append((f"corrected, relaxation 0.01, waterline walls extrapolated, eps = {eps:g}"
+                    + (", solid on the lattice" if extra else ""), keys))
     return out
 
 
@@ -138,12 +142,15 @@ def main(argv=None):
     ap.add_argument("--jobs", type=int, default=2, help="runs at a time, one thread each")
     ap.add_argument("--only", nargs="+", choices=TASKS, default=list(TASKS))
     ap.add_argument("--no-paper", action="store_true", help="leave the paper's scheme out")
+    ap.add_argument("--layout", choices=("lines", "lattice"), default="lines",
+                    help="solid_layout of every scene (lattice: the 1:1, vertical-wall and flat "
+                         "scenes' solids on the fluid lattice)")
     ap.add_argument("--table", default=str(ROOT / "benchmarks" / "velocity_filter.txt"))
     given = sys.argv[1:] if argv is None else argv
     args = ap.parse_args(given)
     from isph.provenance import git_commit
 
-    rows = variants(args.eps)[1 if args.no_paper else 0:]
+    rows = variants(args.eps, args.layout)[1 if args.no_paper else 0:]
     with ProcessPoolExecutor(args.jobs) as pool:
         cells = {(label, task): pool.submit(run_cell, keys, task, args.t_still)
                  for label, keys in rows for task in args.only}

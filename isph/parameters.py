@@ -21,6 +21,8 @@ WAVE_THEORIES = ("first_order", "grimshaw")
 PPE_SOLVERS = ("amg", "jacobi", "direct")
 SURFACE_GRADIENTS = ("doubled", "corrected")
 WATERLINE_WALLS = ("ppe", "extrapolated")
+SOLID_LAYOUTS = ("lines", "lattice")
+LATTICE_STRUCTURES = ("none", "vertical", "1:1")  # faces that the square lattice fits
 STOPS = ("t_end", "receded")
 
 
@@ -87,6 +89,11 @@ KEYS = {
                         "wet wall particles at the waterline (kernel sum below beta rho_ref): a "
                         "PPE row of Eq. 17 (paper) or the hydrostatic extrapolation of their "
                         "fluid neighbours (Adami et al. 2012, not the paper's)"),
+    "solid_layout": ("-", " | ".join(SOLID_LAYOUTS), "lines",
+                     "wall and dummy particles on lines along each face (lines) or on the fluid's "
+                     "square lattice, the 1:1 toe moved by dr/2 so that the face lies midway "
+                     "between two diagonals of sites (lattice, not the paper's; structure none, "
+                     "vertical or 1:1)"),
     "velocity_filter": ("-", "0 <= velocity_filter <= 1", 0.0,
                         "eps of a particle-scale velocity filter that leaves linear velocity "
                         "fields alone (not the paper's; see README); 0: none"),
@@ -138,6 +145,7 @@ class Scene:
     density_relaxation: float = 0.0
     waterline_walls: str = "ppe"
     velocity_filter: float = 0.0
+    solid_layout: str = "lines"
     perturbation: float = 0.0
     perturbation_seed: int = 0
     ppe_solver: str = "amg"
@@ -167,6 +175,8 @@ class Scene:
                        "crest_x": d["crest_x"]}
         if d["paddle"]:  # absent: a fixed end wall (a default scene's dict is unchanged)
             out["wave"].update(paddle=True, paddle_tail=d["paddle_tail"])
+        if d["solid_layout"] != "lines":  # absent: lines (a default scene's dict is unchanged)
+            out["solid_layout"] = d["solid_layout"]
         if d["velocity_filter"] > 0:  # absent: no filter (a default scene's dict is unchanged)
             out["velocity_filter"] = d["velocity_filter"]
         if d["perturbation"] > 0:  # absent: the lattice (a default scene's dict is unchanged)
@@ -332,6 +342,11 @@ def scene_from_dict(raw: dict) -> Scene:
                               WATERLINE_WALLS)
     velocity_filter_eps = _number("velocity_filter", raw.get("velocity_filter", 0.0),
                                   KEYS["velocity_filter"][1], lo=0, hi=1)
+    solid_layout = _choice("solid_layout", raw.get("solid_layout", "lines"), SOLID_LAYOUTS)
+    if solid_layout == "lattice" and structure not in LATTICE_STRUCTURES:
+        _fail("solid_layout", solid_layout,
+              f"lattice needs a face the square lattice fits: structure "
+              f"{', '.join(LATTICE_STRUCTURES)} (this scene's is {structure}); or lines")
     noise = _section(raw, "perturbation", ("amplitude", "seed"))
     perturbation = _number("perturbation.amplitude", noise.get("amplitude", 0.0),
                            KEYS["perturbation.amplitude"][1], lo=0, hi=0.1)
@@ -355,6 +370,7 @@ def scene_from_dict(raw: dict) -> Scene:
                  viscosity=viscosity, density=density, gravity=gravity,
                  free_surface_gradient=surface_gradient, density_relaxation=relaxation,
                  waterline_walls=waterline_walls, velocity_filter=velocity_filter_eps,
+                 solid_layout=solid_layout,
                  perturbation=perturbation,
                  perturbation_seed=seed, ppe_solver=solver,
                  ppe_rtol=rtol, ppe_max_iter=max_iter, name=name)

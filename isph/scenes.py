@@ -189,6 +189,10 @@ def build_flume(scene: Scene) -> Flume:
         length = _round_up(crest_x + wave_celerity(scene) * scene.t_end + tail, dr)
     else:
         length = _round_up(crest_x + tail, dr)
+    if scene.solid_layout == "lattice" and scene.structure == "1:1":
+        # the lattice's sites have x - z = (i - k) dr: a face x - z = x_toe with x_toe a whole
+        # number of spacings and a half lies midway between two diagonals of sites
+        length += 0.5 * dr
     if a > 0 and not 0 < crest_x < length:
         raise SceneError(f"scene key 'wave.crest_x' = {crest_x!r} is not allowed: "
                           f"0 < crest_x < flume length = {length:g}")
@@ -208,6 +212,28 @@ def build_flume(scene: Scene) -> Flume:
         vertices = [(0.0, z_left), (0.0, 0.0), (length, 0.0), (length + run, z_top)]
     return Flume(dr=dr, depth=d, x_toe=length, theta=theta, z_top=z_top, z_left=z_left,
                  vertices=np.array(vertices, float), crest_x=crest_x)
+
+
+def lattice_solid_particles(flume: Flume):
+    """WALL and DUMMY particles on the fluid's square lattice (``solid_layout: lattice``, not
+    the paper's): every site (i + 1/2, k + 1/2) dr inside the solid and less than 3 dr from the
+    outline, its layer its distance from the outline in spacings, rounded as in
+    :func:`solid_particles` (0 wall, 1-2 dummy). Fluid and solid then form one lattice, as
+    they do along a flat bed and a vertical wall with lines: against a 1:1 face (its toe put
+    midway between two diagonals of sites by :func:`build_flume`) the wall particles are the
+    diagonal of sites 0.35 dr inside the face and the first fluid diagonal lies 0.35 dr
+    outside it, so that no staircase gap is left for the water to fall into (README, "The
+    velocity filter as an option")."""
+    dr = flume.dr
+    v = flume.vertices
+    i = np.arange(int(math.floor(v[:, 0].min() / dr)) - 4, int(math.ceil(v[:, 0].max() / dr)) + 4)
+    k = np.arange(-4, int(math.ceil(v[:, 1].max() / dr)) + 4)
+    gx, gz = np.meshgrid((i + 0.5) * dr, (k + 0.5) * dr)
+    x, z = gx.ravel(), gz.ravel()
+    dist = flume.polyline_distance(x, z)
+    ok = (dist < 3.0 * dr) & (flume.signed_distance(x, z) < 0)
+    layer = np.rint(dist[ok] / dr - 0.5).astype(np.int64)
+    return x[ok], z[ok], np.clip(layer, 0, 2)
 
 
 def solid_particles(flume: Flume):
@@ -273,7 +299,10 @@ def fluid_lattice(scene: Scene, flume: Flume):
     gx = gx.ravel()
     gz = gz.ravel()
     eta = initial_surface(scene, flume, gx)
-    keep = (gz < d + eta) & (flume.signed_distance(gx, gz) >= 0.4 * dr)
+    # 0.4 dr from every face (0.35 dr against a 1:1 face with solid_layout: lattice, whose
+    # first fluid diagonal lies there)
+    clear = 0.3 if scene.solid_layout == "lattice" else 0.4
+    keep = (gz < d + eta) & (flume.signed_distance(gx, gz) >= clear * dr)
     return gx[keep], gz[keep]
 
 
@@ -309,7 +338,10 @@ def build_particles(scene: Scene, flume: Flume | None = None) -> tuple[Particles
     with wave.theory: grimshaw, Grimshaw's third-order u, w and pressure instead."""
     flume = flume or build_flume(scene)
     fx, fz = perturb(fluid_lattice(scene, flume), scene)
-    sx, sz, layer = solid_particles(flume)
+    if scene.solid_layout == "lattice":
+        sx, sz, layer = lattice_solid_particles(flume)
+    else:
+        sx, sz, layer = solid_particles(flume)
     n_f = fx.size
     order = np.argsort(layer, kind="stable")
     sx, sz, layer = sx[order], sz[order], layer[order]

@@ -24,7 +24,7 @@ KEYS = ["dr", "depth", "wave.amplitude", "wave.velocity", "wave.theory", "wave.t
         "structure_height", "flume_length", "t_end", "dt", "cfl", "dt_max", "snapshots",
         "snapshot_interval", "output_interval", "beta", "h_over_dr", "viscosity", "density",
         "gravity", "free_surface_gradient", "density_relaxation", "waterline_walls",
-        "velocity_filter",
+        "velocity_filter", "solid_layout",
         "perturbation.amplitude", "perturbation.seed", "ppe.solver",
         "ppe.rtol",
         "ppe.max_iter", "stop", "name", "wave", "ppe", "perturbation"]

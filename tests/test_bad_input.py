@@ -48,6 +48,7 @@ def with_(**changes):
     (with_(beta=0.5), ["'beta'", "0.8 < beta < 0.99"]),
     (with_(ppe={"solver": "cg"}), ["'ppe.solver'", "amg"]),
     (with_(waterline_walls="adami"), ["'waterline_walls'", "'adami'", "ppe, extrapolated"]),
+    (with_(solid_layout="grid"), ["'solid_layout'", "'grid'", "lines, lattice"]),
     (with_(velocity_filter=1.5), ["'velocity_filter'", "1.5", "0 <= velocity_filter <= 1"]),
     (with_(velocity_filter=-0.1), ["'velocity_filter'", "-0.1"]),
     (with_(perturbation={"amplitude": 0.2}), ["'perturbation.amplitude'", "0.2",

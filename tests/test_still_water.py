@@ -109,3 +109,27 @@ def test_ten_seconds_of_disordered_still_water_hold_with_the_velocity_filter():
     # issue 7's bounds: 0.5 dr and 0.5 %
     assert disp.max() < 0.5
     assert abs(volume) < 0.005
+
+
+@pytest.mark.slow
+def test_ten_seconds_of_still_water_hold_against_a_one_to_one_slope_on_the_lattice():
+    # Against the 1:1 slope the faces' lines of wall particles leave a staircase gap between
+    # the face and the fluid lattice; the water falls into it in the first second and the bed
+    # rows, stretched near the toe, relax for seconds after (1.6 dr from t = 1 s with the
+    # filter, benchmarks/velocity_filter.txt). With the solid on the fluid lattice
+    # (solid_layout: lattice) there is no gap: measured 0.37 dr largest and 0.015 dr mean
+    # from 1 s, volume -0.29 %; without the filter 13 dr (benchmarks/velocity_filter_lattice.txt).
+    sc = scene(structure="1:1", t_end=10.0, snapshots=[0.0, 1.0], free_surface_gradient="corrected",
+               density_relaxation=0.01, waterline_walls="extrapolated", velocity_filter=0.1,
+               solid_layout="lattice")
+    rec, state, flume = simulate(sc)
+    assert rec.status == "completed"
+    fluid = state.kind == FLUID
+    x1, z1 = rec.snapshots["x"][1][fluid], rec.snapshots["z"][1][fluid]
+    disp = np.hypot(state.x[fluid] - x1, state.z[fluid] - z1) / DR
+    volume = (state.mass / state.rho[fluid]).sum() / (state.mass / rec.snapshots["rho"][0][fluid]).sum() - 1
+    print(f"\n1:1 slope, solid on the lattice, filter 0.1, 1-10 s: largest displacement "
+          f"{disp.max():.2f} dr, mean {disp.mean():.3f} dr, volume {volume:+.2%}")
+    # issue 7's bounds: 0.5 dr from t = 1 s and 0.5 %
+    assert disp.max() < 0.5
+    assert abs(volume) < 0.005

@@ -97,3 +97,36 @@ def test_no_penetration_guard_puts_particles_back_as_the_array_form(rng, structu
         d = np.min([nx * (got[0] - px) + nz * (got[1] - pz)
                     for (px, pz), (nx, nz) in flume.half_planes(left_x)], axis=0)
         assert (d[movable] >= -1e-12).all()
+
+
+@pytest.mark.parametrize("structure", ["1:1", "vertical", "none"])
+def test_lattice_solid_layout_puts_every_particle_on_one_square_lattice(structure):
+    # solid_layout: lattice: fluid, wall and dummy particles all on the sites (i + 1/2, k + 1/2)
+    # dr; the walls line the faces from inside (0.35 dr behind a 1:1 face, 0.5 dr behind the
+    # bed and the vertical walls), the dummies fill 3 dr behind them, and the first fluid
+    # particles lie as far in front of each face as the walls behind it (no staircase gap).
+    dr = 0.02
+    sc = scene(structure=structure, solid_layout="lattice")
+    p, flume = build_particles(sc)
+    for q in (p.x, p.z):
+        frac = q / dr - 0.5
+        assert np.abs(frac - np.rint(frac)).max() < 1e-9
+    dist = flume.signed_distance(p.x, p.z) / dr
+    wall, dummy, fluid = p.kind == WALL, p.kind == DUMMY, p.kind == FLUID
+    face = 0.5 * np.sqrt(0.5) if structure == "1:1" else 0.5
+    assert dist[wall].max() == pytest.approx(-face) and dist[wall].min() >= -0.5 - 1e-9
+    assert dist[fluid].min() == pytest.approx(face)
+    assert (dist[dummy] < 0).all() and flume.polyline_distance(p.x[dummy], p.z[dummy]).max() < 3 * dr
+    if structure == "1:1":  # the toe half a spacing on, the face midway between site diagonals
+        assert flume.x_toe / dr % 1 == pytest.approx(0.5)
+    # every fluid particle near a face has wall particles within the kernel's reach
+    near = fluid & (dist < 1.0)
+    assert near.any()
+    for i in np.flatnonzero(near):
+        assert (np.hypot(p.x[wall] - p.x[i], p.z[wall] - p.z[i]) < 1.5 * dr).any()
+
+
+def test_lattice_solid_layout_is_refused_where_the_lattice_does_not_fit():
+    from isph import SceneError
+    with pytest.raises(SceneError, match="'solid_layout'.*none, vertical, 1:1.*2:1"):
+        scene(structure="2:1", solid_layout="lattice")
