@@ -223,7 +223,7 @@ def lattice_solid_particles(flume: Flume):
     midway between two diagonals of sites by :func:`build_flume`) the wall particles are the
     diagonal of sites 0.35 dr inside the face and the first fluid diagonal lies 0.35 dr
     outside it, so that no staircase gap is left for the water to fall into (README, "The
-    velocity filter as an option")."""
+    velocity filter and the solid on the lattice")."""
     dr = flume.dr
     v = flume.vertices
     i = np.arange(int(math.floor(v[:, 0].min() / dr)) - 4, int(math.ceil(v[:, 0].max() / dr)) + 4)
