@@ -189,3 +189,24 @@ def test_tongue_gauges_ignore_a_lone_drop(structure):
                                 layout)
         assert m.runup == pytest.approx(clean.runup, abs=1e-12)
         assert m.runup_particle == pytest.approx(clean.runup_particle, abs=1e-12)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("structure", ["1:1", "vertical"])
+def test_still_water_runup_within_a_tenth_of_a_spacing_with_the_options_on_the_lattice(structure):
+    # Issue 7's gauge bound, met where the water itself holds still: the corrected surface
+    # gradient, density relaxation 0.01, the waterline walls extrapolated, the velocity filter
+    # at 0.1 and the solid on the fluid lattice (README, "The velocity filter and the solid on
+    # the lattice"). Every output (0.01 s) of 2 s at dr = 0.02 m; measured -0.090 to +0.082 dr
+    # on 1:1 and -0.021 to +0.006 dr at the vertical wall. On lines the 1:1 face reads down to
+    # -0.33 dr, the water settling into the staircase gap.
+    dr = 0.02
+    sc = _still(structure, dr, t_end=2.0, dt=0.001, free_surface_gradient="corrected",
+                density_relaxation=0.01, waterline_walls="extrapolated", velocity_filter=0.1,
+                solid_layout="lattice")
+    ds = isph.run_scene(sc, threads=1)
+    assert ds.attrs["status"] == "completed", ds.attrs["status_reason"]
+    runup = ds["runup"].values / dr
+    print(f"\n{structure}, the options on the lattice: run-up from {runup.min():+.3f} to "
+          f"{runup.max():+.3f} dr over 2 s")
+    assert np.abs(runup).max() < 0.1
