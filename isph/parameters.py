@@ -22,7 +22,6 @@ PPE_SOLVERS = ("amg", "jacobi", "direct")
 SURFACE_GRADIENTS = ("doubled", "corrected")
 WATERLINE_WALLS = ("ppe", "extrapolated")
 SOLID_LAYOUTS = ("lines", "lattice")
-LATTICE_STRUCTURES = ("none", "vertical", "1:1")  # faces that the square lattice fits
 STOPS = ("t_end", "receded")
 
 
@@ -91,9 +90,8 @@ KEYS = {
                         "fluid neighbours (Adami et al. 2012, not the paper's)"),
     "solid_layout": ("-", " | ".join(SOLID_LAYOUTS), "lines",
                      "wall and dummy particles on lines along each face (lines) or on the fluid's "
-                     "square lattice, the 1:1 toe moved by dr/2 so that the face lies midway "
-                     "between two diagonals of sites (lattice, not the paper's; structure none, "
-                     "vertical or 1:1)"),
+                     "square lattice, the face midway between two lines of sites (lattice, not "
+                     "the paper's; the 1:1 toe moved by dr/2 for it)"),
     "velocity_filter": ("-", "0 <= velocity_filter <= 1", 0.0,
                         "eps of a particle-scale velocity filter that leaves linear velocity "
                         "fields alone (not the paper's; see README); 0: none"),
@@ -343,10 +341,6 @@ def scene_from_dict(raw: dict) -> Scene:
     velocity_filter_eps = _number("velocity_filter", raw.get("velocity_filter", 0.0),
                                   KEYS["velocity_filter"][1], lo=0, hi=1)
     solid_layout = _choice("solid_layout", raw.get("solid_layout", "lines"), SOLID_LAYOUTS)
-    if solid_layout == "lattice" and structure not in LATTICE_STRUCTURES:
-        _fail("solid_layout", solid_layout,
-              f"lattice needs a face the square lattice fits: structure "
-              f"{', '.join(LATTICE_STRUCTURES)} (this scene's is {structure}); or lines")
     noise = _section(raw, "perturbation", ("amplitude", "seed"))
     perturbation = _number("perturbation.amplitude", noise.get("amplitude", 0.0),
                            KEYS["perturbation.amplitude"][1], lo=0, hi=0.1)

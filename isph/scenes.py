@@ -190,8 +190,11 @@ def build_flume(scene: Scene) -> Flume:
     else:
         length = _round_up(crest_x + tail, dr)
     if scene.solid_layout == "lattice" and scene.structure == "1:1":
-        # the lattice's sites have x - z = (i - k) dr: a face x - z = x_toe with x_toe a whole
-        # number of spacings and a half lies midway between two diagonals of sites
+        # a face z = n (x - x_toe) with n = 1, 2, 4, 8: the sites have n x - z = (n i - k +
+        # (n - 1)/2) dr, whole numbers of spacings for n = 1 and whole numbers and a half for
+        # the others, so the face n x - z = n x_toe lies midway between two lines of sites
+        # when x_toe is a whole number of spacings and a half for n = 1, and a whole number
+        # for n = 2, 4, 8 (as the flume's length already is)
         length += 0.5 * dr
     if a > 0 and not 0 < crest_x < length:
         raise SceneError(f"scene key 'wave.crest_x' = {crest_x!r} is not allowed: "
@@ -218,12 +221,12 @@ def lattice_solid_particles(flume: Flume):
     """WALL and DUMMY particles on the fluid's square lattice (``solid_layout: lattice``, not
     the paper's): every site (i + 1/2, k + 1/2) dr inside the solid and less than 3 dr from the
     outline, its layer its distance from the outline in spacings, rounded as in
-    :func:`solid_particles` (0 wall, 1-2 dummy). Fluid and solid then form one lattice, as
-    they do along a flat bed and a vertical wall with lines: against a 1:1 face (its toe put
-    midway between two diagonals of sites by :func:`build_flume`) the wall particles are the
-    diagonal of sites 0.35 dr inside the face and the first fluid diagonal lies 0.35 dr
-    outside it, so that no staircase gap is left for the water to fall into (README, "The
-    velocity filter and the solid on the lattice")."""
+    :func:`solid_particles` (0 wall: the sites less than 1 dr behind a face, 1-2 dummy).
+    Fluid and solid then form one lattice, as they do along a flat bed and a vertical wall
+    with lines. :func:`build_flume` puts every face midway between two lines of sites, so the
+    nearest fluid and wall sites lie as far in front of it as behind it (0.35, 0.22, 0.12 and
+    0.06 dr for the 1:1, 2:1, 4:1 and 8:1 faces) and no staircase gap is left for the water
+    to fall into (README, "The velocity filter and the solid on the lattice")."""
     dr = flume.dr
     v = flume.vertices
     i = np.arange(int(math.floor(v[:, 0].min() / dr)) - 4, int(math.ceil(v[:, 0].max() / dr)) + 4)
@@ -299,9 +302,9 @@ def fluid_lattice(scene: Scene, flume: Flume):
     gx = gx.ravel()
     gz = gz.ravel()
     eta = initial_surface(scene, flume, gx)
-    # 0.4 dr from every face (0.35 dr against a 1:1 face with solid_layout: lattice, whose
-    # first fluid diagonal lies there)
-    clear = 0.3 if scene.solid_layout == "lattice" else 0.4
+    # 0.4 dr from every face; with solid_layout: lattice every site in front of a face (the
+    # nearest lie 0.06-0.5 dr from it, see lattice_solid_particles)
+    clear = 0.03 if scene.solid_layout == "lattice" else 0.4
     keep = (gz < d + eta) & (flume.signed_distance(gx, gz) >= clear * dr)
     return gx[keep], gz[keep]
 
@@ -313,7 +316,9 @@ def perturb(lattice, scene: Scene):
     from the lattice by far less than the spacing; how far the members' answers spread is how
     much of an answer is the particles' arrangement rather than the spacing (README,
     "Run-up ensembles"). With amplitude 0 the lattice comes back untouched. The lattice keeps
-    0.4 dr from every wall, so a move of at most 0.1 sqrt(2) dr leaves every particle inside."""
+    0.4 dr from every wall, so a move of at most 0.1 sqrt(2) dr leaves every particle inside
+    (with solid_layout: lattice, :func:`build_particles` keeps a site in place whose move
+    would cross a face)."""
     fx, fz = lattice
     if scene.perturbation == 0.0:
         return fx, fz
@@ -337,7 +342,13 @@ def build_particles(scene: Scene, flume: Flume | None = None) -> tuple[Particles
     the steady profile), walls and dummies, and a hydrostatic pressure under the local surface;
     with wave.theory: grimshaw, Grimshaw's third-order u, w and pressure instead."""
     flume = flume or build_flume(scene)
-    fx, fz = perturb(fluid_lattice(scene, flume), scene)
+    lattice = fluid_lattice(scene, flume)
+    fx, fz = perturb(lattice, scene)
+    if scene.solid_layout == "lattice" and scene.perturbation > 0:
+        # the nearest sites lie only 0.06-0.5 dr in front of a face: a site whose move would
+        # cross it keeps its place
+        behind = flume.signed_distance(fx, fz) < 0.03 * scene.dr
+        fx, fz = np.where(behind, lattice[0], fx), np.where(behind, lattice[1], fz)
     if scene.solid_layout == "lattice":
         sx, sz, layer = lattice_solid_particles(flume)
     else:

@@ -192,14 +192,18 @@ def test_tongue_gauges_ignore_a_lone_drop(structure):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("structure", ["1:1", "vertical"])
+@pytest.mark.parametrize("structure", [
+    "1:1", "2:1", pytest.param("4:1", marks=pytest.mark.xfail(
+        strict=True, reason="the 4:1 contact line shuffles on the lattice too (-0.16 to "
+        "+0.10 dr over 2 s; issue 7)")), "8:1", "vertical"])
 def test_still_water_runup_within_a_tenth_of_a_spacing_with_the_options_on_the_lattice(structure):
     # Issue 7's gauge bound, met where the water itself holds still: the corrected surface
     # gradient, density relaxation 0.01, the waterline walls extrapolated, the velocity filter
     # at 0.1 and the solid on the fluid lattice (README, "The velocity filter and the solid on
     # the lattice"). Every output (0.01 s) of 2 s at dr = 0.02 m; measured -0.090 to +0.082 dr
-    # on 1:1 and -0.021 to +0.006 dr at the vertical wall. On lines the 1:1 face reads down to
-    # -0.33 dr, the water settling into the staircase gap.
+    # on 1:1, -0.067 to +0.049 on 2:1, -0.025 to +0.003 on 8:1 and -0.021 to +0.006 dr at the
+    # vertical wall. On lines the slopes read down to -0.28 to -0.39 dr, the water settling
+    # into the staircase gap.
     dr = 0.02
     sc = _still(structure, dr, t_end=2.0, dt=0.001, free_surface_gradient="corrected",
                 density_relaxation=0.01, waterline_walls="extrapolated", velocity_filter=0.1,

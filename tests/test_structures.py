@@ -99,12 +99,13 @@ def test_no_penetration_guard_puts_particles_back_as_the_array_form(rng, structu
         assert (d[movable] >= -1e-12).all()
 
 
-@pytest.mark.parametrize("structure", ["1:1", "vertical", "none"])
+@pytest.mark.parametrize("structure", ["1:1", "2:1", "4:1", "8:1", "vertical", "none"])
 def test_lattice_solid_layout_puts_every_particle_on_one_square_lattice(structure):
     # solid_layout: lattice: fluid, wall and dummy particles all on the sites (i + 1/2, k + 1/2)
-    # dr; the walls line the faces from inside (0.35 dr behind a 1:1 face, 0.5 dr behind the
-    # bed and the vertical walls), the dummies fill 3 dr behind them, and the first fluid
-    # particles lie as far in front of each face as the walls behind it (no staircase gap).
+    # dr, every face midway between two lines of sites: the nearest fluid and wall sites lie
+    # as far in front of it as behind it, 0.5 / sqrt(1 + n^2) dr for a face of slope n:1
+    # (0.5 dr along the bed and the vertical walls), with no staircase gap between them; the
+    # walls are the sites less than 1 dr behind a face and the dummies fill 3 dr behind them.
     dr = 0.02
     sc = scene(structure=structure, solid_layout="lattice")
     p, flume = build_particles(sc)
@@ -113,8 +114,9 @@ def test_lattice_solid_layout_puts_every_particle_on_one_square_lattice(structur
         assert np.abs(frac - np.rint(frac)).max() < 1e-9
     dist = flume.signed_distance(p.x, p.z) / dr
     wall, dummy, fluid = p.kind == WALL, p.kind == DUMMY, p.kind == FLUID
-    face = 0.5 * np.sqrt(0.5) if structure == "1:1" else 0.5
-    assert dist[wall].max() == pytest.approx(-face) and dist[wall].min() >= -0.5 - 1e-9
+    n = {"1:1": 1, "2:1": 2, "4:1": 4, "8:1": 8}.get(structure)
+    face = 0.5 if n is None else 0.5 / np.sqrt(1 + n * n)
+    assert dist[wall].max() == pytest.approx(-face) and dist[wall].min() > -1.0
     assert dist[fluid].min() == pytest.approx(face)
     assert (dist[dummy] < 0).all() and flume.polyline_distance(p.x[dummy], p.z[dummy]).max() < 3 * dr
     if structure == "1:1":  # the toe half a spacing on, the face midway between site diagonals
@@ -126,7 +128,15 @@ def test_lattice_solid_layout_puts_every_particle_on_one_square_lattice(structur
         assert (np.hypot(p.x[wall] - p.x[i], p.z[wall] - p.z[i]) < 1.5 * dr).any()
 
 
-def test_lattice_solid_layout_is_refused_where_the_lattice_does_not_fit():
-    from isph import SceneError
-    with pytest.raises(SceneError, match="'solid_layout'.*none, vertical, 1:1.*2:1"):
-        scene(structure="2:1", solid_layout="lattice")
+def test_lattice_solid_layout_keeps_perturbed_particles_in_front_of_the_face():
+    # against the 8:1 face the nearest sites lie 0.06 dr in front of it: a perturbation of
+    # +-0.1 dr would push some behind it, and those keep their sites
+    from isph.scenes import fluid_lattice, perturb
+
+    sc = scene(structure="8:1", solid_layout="lattice", perturbation={"amplitude": 0.1, "seed": 3})
+    flume = build_flume(sc)
+    raw_x, raw_z = perturb(fluid_lattice(sc, flume), sc)
+    assert (flume.signed_distance(raw_x, raw_z) < 0).any()  # the noise alone would cross
+    p, flume = build_particles(sc)
+    fluid = p.kind == FLUID
+    assert (flume.signed_distance(p.x[fluid], p.z[fluid]) > 0).all()
