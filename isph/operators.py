@@ -226,13 +226,12 @@ def velocity_filter(x, z, u, w, kind, start, index, volume, h, eps):
     Walls and dummies keep their values.
     """
     n = x.shape[0]
-    dux = np.zeros(n)
-    duz = np.zeros(n)
-    dwx = np.zeros(n)
-    dwz = np.zeros(n)
+    u_out = u.copy()
+    w_out = w.copy()
     for i in prange(n):
         if kind[i] != FLUID:
             continue
+        # the kernel-corrected gradient of u and w at i: B_i g = sum_j V_j (q_j - q_i) grad_i W_ij
         b11 = 0.0
         b12 = 0.0
         b21 = 0.0
@@ -261,17 +260,13 @@ def velocity_filter(x, z, u, w, kind, start, index, volume, h, eps):
             swx += gx * dw
             swz += gz * dw
         det = b11 * b22 - b12 * b21
-        if abs(det) <= 0.1:
-            continue
-        dux[i] = (b22 * sux - b12 * suz) / det
-        duz[i] = (-b21 * sux + b11 * suz) / det
-        dwx[i] = (b22 * swx - b12 * swz) / det
-        dwz[i] = (-b21 * swx + b11 * swz) / det
-    u_out = u.copy()
-    w_out = w.copy()
-    for i in prange(n):
-        if kind[i] != FLUID:
-            continue
+        dux = duz = dwx = dwz = 0.0
+        if abs(det) > 0.1:
+            dux = (b22 * sux - b12 * suz) / det
+            duz = (-b21 * sux + b11 * suz) / det
+            dwx = (b22 * swx - b12 * swz) / det
+            dwz = (-b21 * swx + b11 * swz) / det
+        # the kernel average of what the linear part leaves
         su = 0.0
         sw = 0.0
         for k in range(start[i], start[i + 1]):
@@ -281,8 +276,8 @@ def velocity_filter(x, z, u, w, kind, start, index, volume, h, eps):
             ex = x[j] - x[i]
             ez = z[j] - z[i]
             wk = volume * kernel_w(math.sqrt(ex * ex + ez * ez), h)
-            su += wk * (u[j] - u[i] - dux[i] * ex - duz[i] * ez)
-            sw += wk * (w[j] - w[i] - dwx[i] * ex - dwz[i] * ez)
+            su += wk * (u[j] - u[i] - dux * ex - duz * ez)
+            sw += wk * (w[j] - w[i] - dwx * ex - dwz * ez)
         u_out[i] = u[i] + eps * su
         w_out[i] = w[i] + eps * sw
     return u_out, w_out

@@ -217,6 +217,10 @@ def build_flume(scene: Scene) -> Flume:
                  vertices=np.array(vertices, float), crest_x=crest_x)
 
 
+LATTICE_CLEARANCE = 0.03  # [dr] with solid_layout: lattice, fluid sites closer to a face are
+#                           not kept (the nearest lie 0.06-0.5 dr in front of it)
+
+
 def lattice_solid_particles(flume: Flume):
     """WALL and DUMMY particles on the fluid's square lattice (``solid_layout: lattice``, not
     the paper's): every site (i + 1/2, k + 1/2) dr inside the solid and less than 3 dr from the
@@ -302,9 +306,8 @@ def fluid_lattice(scene: Scene, flume: Flume):
     gx = gx.ravel()
     gz = gz.ravel()
     eta = initial_surface(scene, flume, gx)
-    # 0.4 dr from every face; with solid_layout: lattice every site in front of a face (the
-    # nearest lie 0.06-0.5 dr from it, see lattice_solid_particles)
-    clear = 0.03 if scene.solid_layout == "lattice" else 0.4
+    # 0.4 dr from every face; with solid_layout: lattice every site in front of a face
+    clear = LATTICE_CLEARANCE if scene.solid_layout == "lattice" else 0.4
     keep = (gz < d + eta) & (flume.signed_distance(gx, gz) >= clear * dr)
     return gx[keep], gz[keep]
 
@@ -347,7 +350,7 @@ def build_particles(scene: Scene, flume: Flume | None = None) -> tuple[Particles
     if scene.solid_layout == "lattice" and scene.perturbation > 0:
         # the nearest sites lie only 0.06-0.5 dr in front of a face: a site whose move would
         # cross it keeps its place
-        behind = flume.signed_distance(fx, fz) < 0.03 * scene.dr
+        behind = flume.signed_distance(fx, fz) < LATTICE_CLEARANCE * scene.dr
         fx, fz = np.where(behind, lattice[0], fx), np.where(behind, lattice[1], fz)
     if scene.solid_layout == "lattice":
         sx, sz, layer = lattice_solid_particles(flume)

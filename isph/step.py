@@ -118,26 +118,23 @@ def predicted_positions(x, z, u_star, w_star, dt):
 
 
 @exact
-def corrected_velocity_and_positions(x, z, u, w, u_star, w_star, gx, gz, fluid, dt):
-    """u^(n+1) = u* - (1/rho) grad P dt (Eqs. 10, 12) and r^(n+1) = r^n + (u^n + u^(n+1)) dt / 2
-    (Eq. 13) for fluid; walls and dummies keep their place and u = 0."""
-    n = x.shape[0]
+def corrected_velocity(u_star, w_star, gx, gz, fluid, dt):
+    """u^(n+1) = u* - (1/rho) grad P dt (Eqs. 10, 12) [m/s] for fluid; walls and dummies get
+    u = 0."""
+    n = u_star.shape[0]
     u_new = np.zeros(n)
     w_new = np.zeros(n)
-    x_new = x.copy()
-    z_new = z.copy()
     for i in range(n):
         if fluid[i]:
             u_new[i] = u_star[i] - gx[i] * dt
             w_new[i] = w_star[i] - gz[i] * dt
-            x_new[i] = x[i] + 0.5 * (u_new[i] + u[i]) * dt
-            z_new[i] = z[i] + 0.5 * (w_new[i] + w[i]) * dt
-    return u_new, w_new, x_new, z_new
+    return u_new, w_new
 
 
 @exact
 def moved_positions(x, z, u, w, u_new, w_new, fluid, dt):
-    """r^(n+1) = r^n + (u^n + u^(n+1)) dt / 2 (Eq. 13) for fluid; the others keep their place."""
+    """r^(n+1) = r^n + (u^n + u^(n+1)) dt / 2 (Eq. 13) [m] for fluid; the others keep their
+    place."""
     x_new = x.copy()
     z_new = z.copy()
     for i in range(x.shape[0]):
@@ -277,13 +274,12 @@ def advance(state: Particles, c: Constants, dt: float, flume: Flume,
         gx, gz = corrected_pressure_gradient(x_star, z_star, sol.pressure, rho_star_pair, kind,
                                              parent, free_surface, start_s, index_s, c.mass,
                                              c.h, c.rho_ref, gx, gz)
-    # 7. Positions, Eq. 13: trapezoidal in the old and new velocities.
-    u_new, w_new, x_new, z_new = corrected_velocity_and_positions(x, z, u, w, u_star, w_star,
-                                                                  gx, gz, fluid, dt)
-    if c.velocity_filter > 0.0:  # 6b. the velocity filter (an option), then Eq. 13 again
+    u_new, w_new = corrected_velocity(u_star, w_star, gx, gz, fluid, dt)
+    if c.velocity_filter > 0.0:  # 6b. the velocity filter (an option, not the paper's)
         u_new, w_new = velocity_filter(x_star, z_star, u_new, w_new, kind, start_s, index_s,
                                        c.mass / c.rho_ref, c.h, c.velocity_filter)
-        x_new, z_new = moved_positions(x, z, u, w, u_new, w_new, fluid, dt)
+    # 7. Positions, Eq. 13: trapezoidal in the old and new velocities.
+    x_new, z_new = moved_positions(x, z, u, w, u_new, w_new, fluid, dt)
     left_x = left_u = 0.0
     if paddle is not None:  # the paddle where the prediction put it, at its own velocity
         x_new[paddle.mask] = x_star[paddle.mask]

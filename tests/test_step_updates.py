@@ -4,7 +4,7 @@ with fastmath (a fused multiply-add, a reordered sum), they would not."""
 import numpy as np
 import pytest
 
-from isph.step import (corrected_velocity_and_positions, largest_fluid_speed,
+from isph.step import (corrected_velocity, largest_fluid_speed, moved_positions,
                        predicted_positions, predicted_velocity)
 
 
@@ -33,8 +33,8 @@ def test_prediction_is_numpys_bit_for_bit(state):
 def test_correction_is_numpys_bit_for_bit(state):
     x, z, u, w, u_star, w_star, gx, gz, _, _, fluid = state
     dt = 0.00123
-    u_new, w_new, x_new, z_new = corrected_velocity_and_positions(x, z, u, w, u_star, w_star,
-                                                                  gx, gz, fluid, dt)
+    u_new, w_new = corrected_velocity(u_star, w_star, gx, gz, fluid, dt)
+    x_new, z_new = moved_positions(x, z, u, w, u_new, w_new, fluid, dt)
     ref_u = np.where(fluid, u_star - gx * dt, 0.0)
     ref_w = np.where(fluid, w_star - gz * dt, 0.0)
     assert np.array_equal(u_new, ref_u) and np.array_equal(w_new, ref_w)

@@ -10,6 +10,17 @@ from conftest import scene
 D, DR, G, RHO = 0.2, 0.02, 9.81, 1000.0
 
 
+def _drift(rec, state, since=0):
+    """Fluid displacements [dr] from snapshot ``since`` to the end, and the fluid volume
+    sum m / rho at the end against the first snapshot's, less 1."""
+    fluid = state.kind == FLUID
+    x0, z0 = rec.snapshots["x"][since][fluid], rec.snapshots["z"][since][fluid]
+    disp = np.hypot(state.x[fluid] - x0, state.z[fluid] - z0) / DR
+    rho0 = rec.snapshots["rho"][0][fluid]
+    volume = (state.mass / state.rho[fluid]).sum() / (state.mass / rho0).sum() - 1
+    return disp, volume
+
+
 @pytest.fixture(scope="module")
 def still_water():
     # the stabilised options: kernel-corrected surface gradient and density relaxation 0.2
@@ -24,9 +35,7 @@ def still_water():
 def test_particles_stay_put(still_water):
     sc, rec, state, _ = still_water
     assert rec.status == "completed"
-    fluid = state.kind == FLUID
-    x0, z0 = rec.snapshots["x"][0][fluid], rec.snapshots["z"][0][fluid]
-    disp = np.hypot(state.x[fluid] - x0, state.z[fluid] - z0) / DR
+    disp, _ = _drift(rec, state)
     print(f"\nstill water after 2 s: largest displacement {disp.max():.2f} dr, mean {disp.mean():.3f} dr")
     # Bound: no particle moves more than 1.5 dr (the contact-line particles at the end walls
     # oscillate by about one spacing), and the mean displacement stays below 0.1 dr.
@@ -67,10 +76,7 @@ def still_water_10s():
 def test_ten_seconds_of_still_water_hold_with_the_waterline_options(still_water_10s):
     rec, state, flume = still_water_10s
     assert rec.status == "completed"
-    fluid = state.kind == FLUID
-    x0, z0 = rec.snapshots["x"][0][fluid], rec.snapshots["z"][0][fluid]
-    disp = np.hypot(state.x[fluid] - x0, state.z[fluid] - z0) / DR
-    volume = (state.mass / state.rho[fluid]).sum() / (state.mass / rec.snapshots["rho"][0][fluid]).sum() - 1
+    disp, volume = _drift(rec, state)
     bed = (state.kind == WALL) & (state.z < 0) & (state.x > 3 * DR) & (state.x < flume.x_toe - 3 * DR)
     ratio = state.p[bed].mean() / (RHO * G * D)
     print(f"\nstill water after 10 s: largest displacement {disp.max():.2f} dr, mean "
@@ -100,10 +106,7 @@ def test_ten_seconds_of_disordered_still_water_hold_with_the_velocity_filter():
                perturbation={"amplitude": 0.1, "seed": 1})
     rec, state, flume = simulate(sc)
     assert rec.status == "completed"
-    fluid = state.kind == FLUID
-    x0, z0 = rec.snapshots["x"][0][fluid], rec.snapshots["z"][0][fluid]
-    disp = np.hypot(state.x[fluid] - x0, state.z[fluid] - z0) / DR
-    volume = (state.mass / state.rho[fluid]).sum() / (state.mass / rec.snapshots["rho"][0][fluid]).sum() - 1
+    disp, volume = _drift(rec, state)
     print(f"\ndisordered still water, filter 0.1, 10 s: largest displacement {disp.max():.2f} dr, "
           f"mean {disp.mean():.3f} dr, volume {volume:+.2%}")
     # issue 7's bounds: 0.5 dr and 0.5 %
@@ -118,16 +121,13 @@ def test_ten_seconds_of_still_water_hold_against_a_one_to_one_slope_on_the_latti
     # rows, stretched near the toe, relax for seconds after (1.6 dr from t = 1 s with the
     # filter, benchmarks/velocity_filter.txt). With the solid on the fluid lattice
     # (solid_layout: lattice) there is no gap: measured 0.37 dr largest and 0.015 dr mean
-    # from 1 s, volume -0.29 %; without the filter 13 dr (benchmarks/velocity_filter_lattice.txt).
+    # from 1 s, volume -0.29 %; without the filter 19 dr (benchmarks/velocity_filter_lattice.txt).
     sc = scene(structure="1:1", t_end=10.0, snapshots=[0.0, 1.0], free_surface_gradient="corrected",
                density_relaxation=0.01, waterline_walls="extrapolated", velocity_filter=0.1,
                solid_layout="lattice")
     rec, state, flume = simulate(sc)
     assert rec.status == "completed"
-    fluid = state.kind == FLUID
-    x1, z1 = rec.snapshots["x"][1][fluid], rec.snapshots["z"][1][fluid]
-    disp = np.hypot(state.x[fluid] - x1, state.z[fluid] - z1) / DR
-    volume = (state.mass / state.rho[fluid]).sum() / (state.mass / rec.snapshots["rho"][0][fluid]).sum() - 1
+    disp, volume = _drift(rec, state, since=1)
     print(f"\n1:1 slope, solid on the lattice, filter 0.1, 1-10 s: largest displacement "
           f"{disp.max():.2f} dr, mean {disp.mean():.3f} dr, volume {volume:+.2%}")
     # issue 7's bounds: 0.5 dr from t = 1 s and 0.5 %
