@@ -88,6 +88,9 @@ runup_convergence:
 # members; results/runup_ensemble.nc holds each member's run-up and the spread. dt =
 # dt_over_dr * dr, the second series of runup_convergence. About 20 min of runs (10 on -j2).
 runup_ensemble:
+  # the paper's scheme: results/runup_ensemble.nc was made with it, when it was the default
+  # (the scheme filtered's ensembles are still to be run: remove this line and rerun)
+  scheme: paper
   amplitude: 0.001
   members: 8
   dt_over_dr: 0.05
@@ -127,14 +130,15 @@ timestep:
 tradeoff:
   tests: [5, 21]
   # The scheme axis: named overlays of scene keys over scene_defaults ("default" is
-  # scene_defaults alone). "paper" pins the paper's choice of each scheme option (the same
-  # scene as the default today, so its entries share the base runs; when a new option becomes
-  # the default, add its paper value here). A candidate scheme is one more line, e.g.
-  # `corrected: {free_surface_gradient: corrected}`; `scheme: all` in a sweep runs every one.
+  # scene_defaults alone: the library's scheme, filtered). "paper" is the paper's scheme (scene
+  # key scheme: paper). A candidate scheme is one more line, e.g.
+  # `corrected: {scheme: paper, free_surface_gradient: corrected}`; `scheme: all` in a sweep
+  # runs every one. results/tradeoff.nc was made when the paper's scheme was the default (its
+  # "default" entries are the paper's); it is to be rerun (README, "The scheme").
   schemes:
-    paper: {free_surface_gradient: doubled, density_relaxation: 0.0}
+    paper: {scheme: paper}
     # the stabilised options of the README's "The scheme" (better still water, worse wave)
-    stabilised: {free_surface_gradient: corrected, density_relaxation: 0.2}
+    stabilised: {scheme: paper, free_surface_gradient: corrected, density_relaxation: 0.2}
   # dt_max of the Courant runs [s]: high enough that Eq. 20 sets the step even at dr = 0.04 m
   # and C = 0.4 (0.036 s at the wave's 0.45 m/s; with 0.01, C = 0.2 and 0.4 were one run there)
   cfl_dt_max: 0.05
@@ -178,6 +182,9 @@ tradeoff:
 # completes, to hi/lo - 1 <= tol, then runs `past` times beyond it.
 stability:
   base:
+    # the paper's scheme: results/stability.nc was made with it, when it was the default (the
+    # scheme filtered's extremes are still to be run: remove this line and rerun)
+    scheme: paper
     dr: 0.02
     depth: 0.2
     wave: {amplitude: 0.06}

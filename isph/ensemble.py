@@ -66,10 +66,13 @@ def ensemble_scene(case: dict, dr: float, seed: int, study: dict,
                    defaults: dict | None = None) -> dict:
     """Scene of one member: the run-up convergence study's scene of ``case`` at ``dr``
     (:func:`isph.study.runup_convergence_scene`, dt = dt_over_dr dr) with the perturbation
-    of amplitude ``study["amplitude"]`` and the member's ``seed``."""
+    of amplitude ``study["amplitude"]`` and the member's ``seed``; ``study["scheme"]``, if
+    given, is the scene key scheme."""
     raw = runup_convergence_scene(case, dr, {**study, "dt": float(study["dt_over_dr"]) * dr},
                                   defaults)
     raw["perturbation"] = {"amplitude": float(study["amplitude"]), "seed": int(seed)}
+    if "scheme" in study:  # the study's scheme preset (scene key scheme) over the defaults'
+        raw["scheme"] = study["scheme"]
     raw["name"] = f"Table 2 test {case['test']}, dr = {dr:g} m, ensemble member {seed}"
     return raw
 

@@ -24,6 +24,20 @@ WATERLINE_WALLS = ("ppe", "extrapolated")
 SOLID_LAYOUTS = ("lines", "lattice")
 STOPS = ("t_end", "receded")
 
+# The scheme presets: the defaults of the five scheme options, by scene key `scheme`. "paper"
+# is Memarzadeh & Hejazi (2012) as ALGORITHM.md builds it; "filtered" is the scheme of issue 7
+# (README, "The scheme"): the kernel-corrected surface gradient, a weak density relaxation, the
+# waterline walls' hydrostatic extrapolation, the solid on the fluid's lattice and the
+# linear-preserving velocity filter at eps = 0.1.
+SCHEMES = {
+    "filtered": {"free_surface_gradient": "corrected", "density_relaxation": 0.01,
+                 "waterline_walls": "extrapolated", "solid_layout": "lattice",
+                 "velocity_filter": 0.1},
+    "paper": {"free_surface_gradient": "doubled", "density_relaxation": 0.0,
+              "waterline_walls": "ppe", "solid_layout": "lines", "velocity_filter": 0.0},
+}
+DEFAULT_SCHEME = "filtered"
+
 
 class SceneError(ValueError):
     """A scene key is missing, unknown or out of its allowed range."""
@@ -79,22 +93,27 @@ KEYS = {
     "viscosity": ("m2/s", "0 <= viscosity <= 0.01", 1.0e-6, "kinematic viscosity nu"),
     "density": ("kg/m3", "0 < density <= 1e5", 1000.0, "reference density rho0"),
     "gravity": ("m/s2", "0 < gravity <= 100", 9.81, "gravitational acceleration g"),
-    "free_surface_gradient": ("-", "doubled | corrected", "doubled",
+    "scheme": ("-", " | ".join(SCHEMES), DEFAULT_SCHEME,
+               "the defaults of the five keys below: filtered (this project's scheme: corrected, "
+               "0.01, extrapolated, lattice, 0.1; README, \"The scheme\") or paper (Memarzadeh & "
+               "Hejazi 2012: doubled, 0, ppe, lines, 0); a key given itself overrides its preset"),
+    "free_surface_gradient": ("-", "doubled | corrected", SCHEMES[DEFAULT_SCHEME]["free_surface_gradient"],
                               "surface particles: twice Eq. 16 (paper, Section 3.1) or a "
                               "kernel-corrected gradient (not the paper's)"),
-    "density_relaxation": ("-", "0 <= density_relaxation <= 1", 0.0,
+    "density_relaxation": ("-", "0 <= density_relaxation <= 1",
+                           SCHEMES[DEFAULT_SCHEME]["density_relaxation"],
                            "alpha of the PPE density-error relaxation (0: the paper's source)"),
-    "waterline_walls": ("-", " | ".join(WATERLINE_WALLS), "ppe",
+    "waterline_walls": ("-", " | ".join(WATERLINE_WALLS), SCHEMES[DEFAULT_SCHEME]["waterline_walls"],
                         "wet wall particles at the waterline (kernel sum below beta rho_ref): a "
                         "PPE row of Eq. 17 (paper) or the hydrostatic extrapolation of their "
                         "fluid neighbours (Adami et al. 2012, not the paper's)"),
-    "solid_layout": ("-", " | ".join(SOLID_LAYOUTS), "lines",
-                     "wall and dummy particles on lines along each face (lines) or on the fluid's "
-                     "square lattice, the face midway between two lines of sites (lattice, not "
-                     "the paper's; the 1:1 toe moved by dr/2 for it)"),
-    "velocity_filter": ("-", "0 <= velocity_filter <= 1", 0.0,
+    "solid_layout": ("-", " | ".join(SOLID_LAYOUTS), SCHEMES[DEFAULT_SCHEME]["solid_layout"],
+                     "wall and dummy particles on lines along each face (lines, the paper's) or "
+                     "on the fluid's square lattice, the face midway between two lines of sites "
+                     "(lattice, not the paper's; the 1:1 toe moved by dr/2 for it)"),
+    "velocity_filter": ("-", "0 <= velocity_filter <= 1", SCHEMES[DEFAULT_SCHEME]["velocity_filter"],
                         "eps of a particle-scale velocity filter that leaves linear velocity "
-                        "fields alone (not the paper's; see README); 0: none"),
+                        "fields alone (not the paper's; see README); 0: none (the paper's)"),
     "perturbation.amplitude": ("-", "0 <= amplitude <= 0.1", 0.0,
                                "initial fluid positions moved by independent uniform noise of "
                                "+-amplitude dr in x and z (a member of an ensemble, not the "
@@ -139,11 +158,11 @@ class Scene:
     viscosity: float = 1.0e-6
     density: float = 1000.0
     gravity: float = 9.81
-    free_surface_gradient: str = "doubled"
-    density_relaxation: float = 0.0
-    waterline_walls: str = "ppe"
-    velocity_filter: float = 0.0
-    solid_layout: str = "lines"
+    free_surface_gradient: str = SCHEMES[DEFAULT_SCHEME]["free_surface_gradient"]
+    density_relaxation: float = SCHEMES[DEFAULT_SCHEME]["density_relaxation"]
+    waterline_walls: str = SCHEMES[DEFAULT_SCHEME]["waterline_walls"]
+    velocity_filter: float = SCHEMES[DEFAULT_SCHEME]["velocity_filter"]
+    solid_layout: str = SCHEMES[DEFAULT_SCHEME]["solid_layout"]
     perturbation: float = 0.0
     perturbation_seed: int = 0
     ppe_solver: str = "amg"
@@ -162,7 +181,8 @@ class Scene:
                                  "t_end", "dt", "cfl", "dt_max", "output_interval", "beta",
                                  "h_over_dr", "viscosity", "density", "gravity",
                                  "free_surface_gradient", "density_relaxation",
-                                 "waterline_walls", "name")}
+                                 "waterline_walls", "solid_layout", "velocity_filter",
+                                 "name")}
         out["snapshots"] = list(d["snapshots"])
         out["snapshot_interval"] = d["snapshot_interval"]
         out["stop"] = d["stop"]
@@ -173,10 +193,6 @@ class Scene:
                        "crest_x": d["crest_x"]}
         if d["paddle"]:  # absent: a fixed end wall (a default scene's dict is unchanged)
             out["wave"].update(paddle=True, paddle_tail=d["paddle_tail"])
-        if d["solid_layout"] != "lines":  # absent: lines (a default scene's dict is unchanged)
-            out["solid_layout"] = d["solid_layout"]
-        if d["velocity_filter"] > 0:  # absent: no filter (a default scene's dict is unchanged)
-            out["velocity_filter"] = d["velocity_filter"]
         if d["perturbation"] > 0:  # absent: the lattice (a default scene's dict is unchanged)
             out["perturbation"] = {"amplitude": d["perturbation"], "seed": d["perturbation_seed"]}
         out["ppe"] = {"solver": d["ppe_solver"], "rtol": d["ppe_rtol"], "max_iter": d["ppe_max_iter"]}
@@ -332,15 +348,20 @@ def scene_from_dict(raw: dict) -> Scene:
     viscosity = _number("viscosity", raw.get("viscosity", 1e-6), KEYS["viscosity"][1], lo=0, hi=0.01)
     density = _number("density", raw.get("density", 1000.0), KEYS["density"][1], lo=0, hi=1e5, lo_open=True)
     gravity = _number("gravity", raw.get("gravity", 9.81), KEYS["gravity"][1], lo=0, hi=100, lo_open=True)
-    surface_gradient = _choice("free_surface_gradient", raw.get("free_surface_gradient", "doubled"),
+    preset = SCHEMES[_choice("scheme", raw.get("scheme", DEFAULT_SCHEME), tuple(SCHEMES))]
+    surface_gradient = _choice("free_surface_gradient",
+                               raw.get("free_surface_gradient", preset["free_surface_gradient"]),
                                SURFACE_GRADIENTS)
-    relaxation = _number("density_relaxation", raw.get("density_relaxation", 0.0),
+    relaxation = _number("density_relaxation",
+                         raw.get("density_relaxation", preset["density_relaxation"]),
                          KEYS["density_relaxation"][1], lo=0, hi=1)
-    waterline_walls = _choice("waterline_walls", raw.get("waterline_walls", "ppe"),
-                              WATERLINE_WALLS)
-    velocity_filter_eps = _number("velocity_filter", raw.get("velocity_filter", 0.0),
+    waterline_walls = _choice("waterline_walls",
+                              raw.get("waterline_walls", preset["waterline_walls"]), WATERLINE_WALLS)
+    velocity_filter_eps = _number("velocity_filter",
+                                  raw.get("velocity_filter", preset["velocity_filter"]),
                                   KEYS["velocity_filter"][1], lo=0, hi=1)
-    solid_layout = _choice("solid_layout", raw.get("solid_layout", "lines"), SOLID_LAYOUTS)
+    solid_layout = _choice("solid_layout", raw.get("solid_layout", preset["solid_layout"]),
+                           SOLID_LAYOUTS)
     noise = _section(raw, "perturbation", ("amplitude", "seed"))
     perturbation = _number("perturbation.amplitude", noise.get("amplitude", 0.0),
                            KEYS["perturbation.amplitude"][1], lo=0, hi=0.1)

@@ -57,13 +57,14 @@ def test_flat_flume_has_no_runup():
 
 @functools.lru_cache(maxsize=None)
 def _still_water_run(structure, dr, t_end, every):
-    """Run still water with the default (paper's) scheme and measure every ``every`` s.
+    """Run still water with the paper's scheme (its water moves: the gauge must follow it)
+    and measure every ``every`` s.
 
     Returns rows (t, run-up, highest particle, lowest and highest surface elevation read by
     vertical gauges every dr/2 from 8 dr to 2 dr seaward of the still-water contact point,
     largest fluid displacement) [s, m], and the dataset."""
     times = [round(k * every, 6) for k in range(int(round(t_end / every)) + 1)]
-    sc = _still(structure, dr, t_end=t_end, dt=0.001, snapshots=times)
+    sc = _still(structure, dr, t_end=t_end, dt=0.001, snapshots=times, scheme="paper")
     ds = isph.run_scene(sc, threads=1)
     assert ds.attrs["status"] == "completed", ds.attrs["status_reason"]
     _, flume = build_particles(sc)
@@ -196,21 +197,22 @@ def test_tongue_gauges_ignore_a_lone_drop(structure):
     "1:1", "2:1", pytest.param("4:1", marks=pytest.mark.xfail(
         strict=True, reason="the 4:1 contact line shuffles on the lattice too (-0.16 to "
         "+0.10 dr over 2 s; issue 7)")), "8:1", "vertical"])
-def test_still_water_runup_within_a_tenth_of_a_spacing_with_the_options_on_the_lattice(structure):
-    # Issue 7's gauge bound, met where the water itself holds still: the corrected surface
-    # gradient, density relaxation 0.01, the waterline walls extrapolated, the velocity filter
-    # at 0.1 and the solid on the fluid lattice (README, "The velocity filter and the solid on
-    # the lattice"). Every output (0.01 s) of 2 s at dr = 0.02 m; measured -0.090 to +0.082 dr
-    # on 1:1, -0.067 to +0.049 on 2:1, -0.025 to +0.003 on 8:1 and -0.021 to +0.006 dr at the
-    # vertical wall. On lines the slopes read down to -0.28 to -0.39 dr, the water settling
-    # into the staircase gap.
+def test_still_water_runup_within_a_tenth_of_a_spacing_with_the_default_scheme(structure):
+    # Issue 7's gauge bound, met where the water itself holds still: the default scheme
+    # (`scheme: filtered`: the corrected surface gradient, density relaxation 0.01, the
+    # waterline walls extrapolated, the velocity filter at 0.1 and the solid on the fluid
+    # lattice; README, "The velocity filter and the solid on the lattice"). Every output
+    # (0.01 s) of 2 s at dr = 0.02 m; measured -0.090 to +0.082 dr on 1:1, -0.067 to +0.049 on
+    # 2:1, -0.025 to +0.003 on 8:1 and -0.021 to +0.006 dr at the vertical wall. On lines the
+    # slopes read down to -0.28 to -0.39 dr, the water settling into the staircase gap.
     dr = 0.02
-    sc = _still(structure, dr, t_end=2.0, dt=0.001, free_surface_gradient="corrected",
-                density_relaxation=0.01, waterline_walls="extrapolated", velocity_filter=0.1,
-                solid_layout="lattice")
+    sc = _still(structure, dr, t_end=2.0, dt=0.001)
+    assert (sc.free_surface_gradient, sc.density_relaxation, sc.waterline_walls,
+            sc.velocity_filter, sc.solid_layout) == ("corrected", 0.01, "extrapolated", 0.1,
+                                                     "lattice")
     ds = isph.run_scene(sc, threads=1)
     assert ds.attrs["status"] == "completed", ds.attrs["status_reason"]
     runup = ds["runup"].values / dr
-    print(f"\n{structure}, the options on the lattice: run-up from {runup.min():+.3f} to "
+    print(f"\n{structure}, the default scheme: run-up from {runup.min():+.3f} to "
           f"{runup.max():+.3f} dr over 2 s")
     assert np.abs(runup).max() < 0.1

@@ -13,7 +13,8 @@ def test_tail_fraction_sets_the_flume():
     such length on: arccosh(1/sqrt(f)) / k each (Eq. 21)."""
     for tail in (0.01, 0.02, 0.05):
         sc = scene_from_dict({"dr": 0.01, "depth": 0.2, "wave": {"amplitude": 0.06, "tail": tail},
-                              "structure": "1:1", "t_end": 1.0, "dt": 0.001})
+                              "structure": "1:1", "t_end": 1.0, "dt": 0.001,
+                              "solid_layout": "lines"})  # the lattice adds dr/2 to the 1:1 toe
         fl = build_flume(sc)
         length = math.acosh(1 / math.sqrt(tail)) / theory.wavenumber(0.06, 0.2)
         assert fl.crest_x == pytest.approx(length, abs=0.01)

@@ -31,7 +31,8 @@ def test_each_structure_runs_twenty_steps(structure):
 
 @pytest.mark.parametrize("structure", ["1:1", "2:1", "4:1", "8:1", "vertical"])
 def test_walls_and_dummies_line_the_faces(structure):
-    sc = scene(structure=structure, wave={"amplitude": 0.06})
+    # the paper's layout, lines along each face (the lattice layout has its own tests below)
+    sc = scene(structure=structure, wave={"amplitude": 0.06}, solid_layout="lines")
     particles, flume = build_particles(sc)
     solid = particles.kind != FLUID
     sd = flume.signed_distance(particles.x, particles.z)
@@ -45,7 +46,8 @@ def test_walls_and_dummies_line_the_faces(structure):
 
 
 def test_flume_layout_rule():
-    sc = scene(structure="1:1", wave={"amplitude": 0.06})
+    # on lines (the lattice layout moves the 1:1 toe by dr/2 more: test_lattice_* below)
+    sc = scene(structure="1:1", wave={"amplitude": 0.06}, solid_layout="lines")
     flume = build_flume(sc)
     tail = theory.tail_length(0.06, 0.2)
     assert flume.crest_x == pytest.approx(tail, abs=sc.dr)

@@ -133,6 +133,9 @@ properties:
       case started from the lattice moved by uniform noise of +-amplitude dr (scene key
       perturbation), seeds 1 .. members
     properties:
+      scheme:
+        enum: [filtered, paper]
+        description: the scheme preset of every member (scene key scheme); absent, scene_defaults' or the library's
       amplitude:
         type: number
         exclusiveMinimum: 0
