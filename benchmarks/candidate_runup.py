@@ -43,7 +43,9 @@ def run_case(test, keys):
     set_threads(1)
     cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
     case = next(c for c in cfg["runup"]["cases"] if c["test"] == test)
-    raw = {**runup_scene(case, cfg["runup"], cfg.get("scene_defaults")), **keys}
+    # the paper's scheme under the keys (the candidate's keys are the library's default since
+    # scheme: filtered; both rows stay explicit)
+    raw = {**runup_scene(case, cfg["runup"], cfg.get("scene_defaults")), "scheme": "paper", **keys}
     rec, _, _ = simulate(scene_from_dict(raw))
     d = case["d"]
     return float(np.nanmax(rec.runup)) / d, float(np.nanmax(rec.runup_particle)) / d, rec.status

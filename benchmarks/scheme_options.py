@@ -25,7 +25,8 @@ VARIANTS = [
      {"free_surface_gradient": "corrected", "density_relaxation": 0.05,
       "waterline_walls": "extrapolated"}),
 ]
-BASE = {"dr": 0.02, "depth": 0.2, "structure": "none", "dt": 0.001}
+# the paper's scheme under each variant's keys (the library's default is scheme: filtered)
+BASE = {"dr": 0.02, "depth": 0.2, "structure": "none", "dt": 0.001, "scheme": "paper"}
 
 
 def still_water(options):

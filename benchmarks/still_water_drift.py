@@ -30,7 +30,8 @@ from isph.operators import FLUID  # noqa: E402
 from isph.simulation import constants_for, simulate  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
-BASE = {"dr": 0.02, "depth": 0.2, "structure": "none", "dt": 0.001}
+# the paper's scheme under each variant's keys (the library's default is scheme: filtered)
+BASE = {"dr": 0.02, "depth": 0.2, "structure": "none", "dt": 0.001, "scheme": "paper"}
 SCHEMES = [("paper's scheme (the default)", {}),
            ("stabilised options (corrected surface gradient, density relaxation 0.2)",
             {"free_surface_gradient": "corrected", "density_relaxation": 0.2})]

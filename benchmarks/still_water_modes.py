@@ -33,7 +33,9 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-BASE = {"dr": 0.02, "depth": 0.2, "structure": "none", "dt": 0.001, "t_end": 100.0}
+# the paper's scheme under each variant's keys (the library's default is scheme: filtered)
+BASE = {"dr": 0.02, "depth": 0.2, "structure": "none", "dt": 0.001, "t_end": 100.0,
+        "scheme": "paper"}
 SCHEMES = {"paper": {},
            "stabilised": {"free_surface_gradient": "corrected", "density_relaxation": 0.2}}
 EPS_X, EPS_U = 1e-7, 1e-5  # [m], [m/s]

@@ -40,7 +40,8 @@ import numpy as np
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
-STILL = {"dr": 0.02, "depth": 0.2, "dt": 0.001}
+# every variant is the paper's scheme with its keys (the library's default is scheme: filtered)
+STILL = {"dr": 0.02, "depth": 0.2, "dt": 0.001, "scheme": "paper"}
 OPTIONS = {"free_surface_gradient": "corrected", "density_relaxation": 0.01,
            "waterline_walls": "extrapolated"}
 TASKS = ("flat", "slope", "wave", "test5", "test21")
@@ -50,7 +51,7 @@ def variants(eps_list, layout="lines"):
     """(label, scene keys): the paper's scheme, then the three options with each eps; with
     layout "lattice" every scene has solid_layout: lattice."""
     extra = {} if layout == "lines" else {"solid_layout": layout}
-    out = [("the paper's scheme" + (" (the default)" if not extra else ", solid on the lattice"),
+    out = [("the paper's scheme" + ("" if not extra else ", solid on the lattice"),
             dict(extra))]
     for eps in eps_list:
         keys = {**OPTIONS, **extra}
@@ -94,7 +95,8 @@ def _wave(keys):
     from isph.study import convergence_scene
 
     cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
-    raw = {**convergence_scene(0.02, cfg["convergence"], cfg.get("scene_defaults")), **keys}
+    raw = {**convergence_scene(0.02, cfg["convergence"], cfg.get("scene_defaults")),
+           "scheme": "paper", **keys}
     rec, _, _ = simulate(scene_from_dict(raw))
     t, h = np.asarray(rec.time), np.asarray(rec.crest_elevation)
     a, d = raw["wave"]["amplitude"], raw["depth"]
@@ -114,7 +116,7 @@ def _runup(keys, test):
     case = next(c for c in cfg["runup"]["cases"] if c["test"] == test)
     values = []
     for seed in (1, 2):
-        raw = {**runup_scene(case, cfg["runup"], cfg.get("scene_defaults")), **keys,
+        raw = {**runup_scene(case, cfg["runup"], cfg.get("scene_defaults")), "scheme": "paper", **keys,
                "perturbation": {"amplitude": 0.001, "seed": seed}}
         rec, _, _ = simulate(scene_from_dict(raw))
         values.append(f"{np.nanmax(rec.runup) / case['d']:.3f}"

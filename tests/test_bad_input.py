@@ -49,6 +49,8 @@ def with_(**changes):
     (with_(ppe={"solver": "cg"}), ["'ppe.solver'", "amg"]),
     (with_(waterline_walls="adami"), ["'waterline_walls'", "'adami'", "ppe, extrapolated"]),
     (with_(solid_layout="grid"), ["'solid_layout'", "'grid'", "lines, lattice"]),
+    (with_(scheme="stabilised"), ["'scheme'", "'stabilised'", "filtered, paper"]),
+    (with_(scheme="paper", velocity_filter=2.0), ["'velocity_filter'", "2.0"]),
     (with_(velocity_filter=1.5), ["'velocity_filter'", "1.5", "0 <= velocity_filter <= 1"]),
     (with_(velocity_filter=-0.1), ["'velocity_filter'", "-0.1"]),
     (with_(perturbation={"amplitude": 0.2}), ["'perturbation.amplitude'", "0.2",
@@ -101,3 +103,24 @@ def test_far_too_large_dt_diverges_with_a_readable_file(tmp_path):
         assert ds.sizes["step"] >= 1 and ds.sizes["time"] >= 1
         assert ds.sizes["snapshot_time"] == 1  # the state that failed the check
     assert not list(tmp_path.glob("*.part"))
+
+
+def test_scheme_presets_the_five_options_and_a_given_key_overrides_its_preset():
+    options = ("free_surface_gradient", "density_relaxation", "waterline_walls", "solid_layout",
+               "velocity_filter")
+    default, paper = scene_from_dict(GOOD), scene_from_dict(with_(scheme="paper"))
+    assert [getattr(default, k) for k in options] == ["corrected", 0.01, "extrapolated",
+                                                      "lattice", 0.1]
+    assert [getattr(paper, k) for k in options] == ["doubled", 0.0, "ppe", "lines", 0.0]
+    mixed = scene_from_dict(with_(scheme="paper", velocity_filter=0.2))
+    assert [getattr(mixed, k) for k in options] == ["doubled", 0.0, "ppe", "lines", 0.2]
+    # the dict holds the resolved options, not the preset: it reads back the same scene
+    # under either scheme default, and the paper's scene given key by key is the same scene
+    for sc in (default, paper, mixed):
+        d = sc.to_dict()
+        assert "scheme" not in d
+        assert scene_from_dict(d) == sc
+        assert scene_from_dict({**d, "scheme": "paper"}) == sc
+    explicit = with_(free_surface_gradient="doubled", density_relaxation=0.0,
+                     waterline_walls="ppe", solid_layout="lines", velocity_filter=0.0)
+    assert scene_from_dict(explicit) == paper

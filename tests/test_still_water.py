@@ -23,9 +23,10 @@ def _drift(rec, state, since=0):
 
 @pytest.fixture(scope="module")
 def still_water():
-    # the stabilised options: kernel-corrected surface gradient and density relaxation 0.2
-    # (the paper's doubled gradient lets the contact lines at the end walls creep, see README)
-    sc = scene(t_end=2.0, snapshots=[0.0, 2.0], free_surface_gradient="corrected",
+    # the stabilised options over the paper's scheme: kernel-corrected surface gradient and
+    # density relaxation 0.2 (the paper's doubled gradient lets the contact lines at the end
+    # walls creep, see README)
+    sc = scene(t_end=2.0, snapshots=[0.0, 2.0], scheme="paper", free_surface_gradient="corrected",
                density_relaxation=0.2)
     rec, state, flume = simulate(sc)
     return sc, rec, state, flume
@@ -60,13 +61,13 @@ def test_free_surface_only_in_the_top_two_layers(still_water):
     assert state.z[flagged].min() > D - 2 * DR
 
 
-# --- 10 s with the three options that hold it (issue 7, not yet the default) -----------------
+# --- 10 s with the three options that hold it on the paper's layout (issue 7) ----------------
 
 @pytest.fixture(scope="module")
 def still_water_10s():
     # kernel-corrected surface gradient, density relaxation 0.05 and the waterline walls'
     # hydrostatic extrapolation; the paper's scheme moves particles by 26 dr over 10 s
-    sc = scene(t_end=10.0, snapshots=[0.0], free_surface_gradient="corrected",
+    sc = scene(t_end=10.0, snapshots=[0.0], scheme="paper", free_surface_gradient="corrected",
                density_relaxation=0.05, waterline_walls="extrapolated")
     rec, state, flume = simulate(sc)
     return rec, state, flume
@@ -92,18 +93,16 @@ def test_ten_seconds_of_still_water_hold_with_the_waterline_options(still_water_
     assert rec.n_free_surface[-1] >= 0.95 * rec.n_free_surface[0]
 
 
-# --- 10 s of disordered still water: the velocity filter (issue 7, not yet the default) -------
+# --- 10 s of still water with the default scheme (issue 7: filtered) -------------------------
 
 @pytest.mark.slow
-def test_ten_seconds_of_disordered_still_water_hold_with_the_velocity_filter():
+def test_ten_seconds_of_disordered_still_water_hold_with_the_default_scheme():
     # The three options hold the flat flume only on its perfect lattice: with every particle
     # moved by +-0.1 dr at t = 0 they drift by 15 dr in 10 s (benchmarks/velocity_filter.txt,
     # eps = 0), the growing modes that any disorder starts (README, "Why the slopes drift").
-    # The velocity filter at eps = 0.1 damps them: measured 0.17 dr largest, 0.078 dr mean
-    # (mostly the noise relaxing onto the lattice), volume -0.02 %.
-    sc = scene(t_end=10.0, snapshots=[0.0], free_surface_gradient="corrected",
-               density_relaxation=0.01, waterline_walls="extrapolated", velocity_filter=0.1,
-               perturbation={"amplitude": 0.1, "seed": 1})
+    # The default scheme's velocity filter (eps = 0.1) damps them: measured 0.17 dr largest,
+    # 0.078 dr mean (mostly the noise relaxing onto the lattice), volume -0.02 %.
+    sc = scene(t_end=10.0, snapshots=[0.0], perturbation={"amplitude": 0.1, "seed": 1})
     rec, state, flume = simulate(sc)
     assert rec.status == "completed"
     disp, volume = _drift(rec, state)
@@ -115,16 +114,15 @@ def test_ten_seconds_of_disordered_still_water_hold_with_the_velocity_filter():
 
 
 @pytest.mark.slow
-def test_ten_seconds_of_still_water_hold_against_a_one_to_one_slope_on_the_lattice():
+def test_ten_seconds_of_still_water_hold_against_a_one_to_one_slope_with_the_default_scheme():
     # Against the 1:1 slope the faces' lines of wall particles leave a staircase gap between
     # the face and the fluid lattice; the water falls into it in the first second and the bed
     # rows, stretched near the toe, relax for seconds after (1.6 dr from t = 1 s with the
     # filter, benchmarks/velocity_filter.txt). With the solid on the fluid lattice
-    # (solid_layout: lattice) there is no gap: measured 0.37 dr largest and 0.015 dr mean
-    # from 1 s, volume -0.29 %; without the filter 19 dr (benchmarks/velocity_filter_lattice.txt).
-    sc = scene(structure="1:1", t_end=10.0, snapshots=[0.0, 1.0], free_surface_gradient="corrected",
-               density_relaxation=0.01, waterline_walls="extrapolated", velocity_filter=0.1,
-               solid_layout="lattice")
+    # (solid_layout: lattice, the default scheme's) there is no gap: measured 0.37 dr largest
+    # and 0.015 dr mean from 1 s, volume -0.29 %; without the filter 19 dr
+    # (benchmarks/velocity_filter_lattice.txt).
+    sc = scene(structure="1:1", t_end=10.0, snapshots=[0.0, 1.0])
     rec, state, flume = simulate(sc)
     assert rec.status == "completed"
     disp, volume = _drift(rec, state, since=1)

@@ -77,7 +77,7 @@ from isph._jit import set_threads
 from isph.operators import FLUID, WALL
 from isph.simulation import simulate
 
-BASE = {"dr": 0.02, "depth": 0.2, "structure": "none", "dt": 0.001}
+BASE = {"dr": 0.02, "depth": 0.2, "structure": "none", "dt": 0.001, "scheme": "paper"}
 
 
 def scene_keys(pairs):
@@ -134,7 +134,7 @@ def table2_scene(test, options=None):
 
     config = yaml.safe_load((Path(__file__).resolve().parents[2] / "config.yaml").read_text())
     case = next(c for c in config["runup"]["cases"] if c["test"] == test)
-    raw = runup_scene(case, config["runup"], config.get("scene_defaults"))
+    raw = {**runup_scene(case, config["runup"], config.get("scene_defaults")), "scheme": "paper"}
     raw.update(options or {})
     return case, raw
 
