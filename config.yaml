@@ -18,7 +18,10 @@ scene_defaults:
 # it, instead of a fixed wall where eta is 0.01 a: 29-33 % fewer particles (23-28 % at 0.3 a),
 # no run-up moved beyond the ensemble spread (benchmarks/paddle_ensembles.py for the paddle at
 # 0.3, benchmarks/variant_ensembles_paddle0.5_*.txt for 0.5 against 0.3; README, "What each
-# saving does").
+# saving does"). Those ensembles were of the paper's scheme. With the filtered scheme the
+# members barely differ, and the paddle moves test 4 by -2.4 to -5.7 % (three starts) and
+# test 10 by +4.9 to +5.1 % against the fixed wall: a flume uncertainty of that size at
+# dr = 0.02 m, not yet judged for this scheme (README, "The default scheme: filtered").
 # ppe_rtol: each step's pressure solve stops at this relative residual (scene key ppe.rtol)
 # instead of the library's 1e-10: a fifth fewer PPE iterations; ensembles with the same starts
 # at both tolerances move the run-ups by 0.0-0.1 % on d = 0.2 m and -2.1 % to +1.9 % on 0.4 m,
