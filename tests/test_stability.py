@@ -4,9 +4,11 @@ with the check and the time, and the parameter edges at dr = 0.04 m (each run he
 few seconds on one core)."""
 import math
 import os
+from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 import isph.simulation
 from isph import scene_from_dict, theory
@@ -17,6 +19,7 @@ from isph.simulation import Simulation, run_to_file
 from isph.stability import (Outcome, bisect_time_step, describe_file, finish_run_file,
                             gather_stability, predicted_limits, run_outcome,
                             solitary_wave_energy)
+from isph.study import runup_convergence_scene
 
 from cf import cf_check
 
@@ -192,3 +195,39 @@ def test_gathered_file_is_cf_compliant(tmp_path):
     write_netcdf(ds, out)
     high, _medium = cf_check(out, tmp_path)
     assert high == 0
+
+
+# --- the filtered scheme at half the study's step (issue 7; README, "Run-up convergence") -----
+
+def _test20_at_half_step(**keys):
+    """Table 2 test 20 (a/d = 0.3 at the vertical wall) in the run-up convergence study's
+    fixed-wall flume at dr = 0.01 m and dt = 0.0005 s (the dt/dr = 0.05 s/m series), to just
+    past where it diverges with the default scheme (t = 0.9485 s)."""
+    cfg = yaml.safe_load((Path(__file__).resolve().parents[1] / "config.yaml").read_text())
+    case = next(c for c in cfg["runup"]["cases"] if c["test"] == 20)
+    raw = runup_convergence_scene(case, 0.01, {**cfg["runup_convergence"], "dt": 0.0005},
+                                  cfg.get("scene_defaults"))
+    raw.update(t_end=0.96, stop="t_end", **keys)
+    rec, _, _ = isph.simulation.simulate(scene_from_dict(raw))
+    return rec
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="the per-step density relaxation's pressure grows as "
+                   "1/dt^2: a detached blob goes to -92 kPa, then +283 kPa, and a particle leaves "
+                   "the flume at t = 0.95 s (issue 7, open)")
+def test_default_scheme_holds_the_wall_jet_at_half_the_step():
+    rec = _test20_at_half_step()
+    assert rec.status == "completed", rec.status_reason
+
+
+@pytest.mark.slow
+def test_relaxation_scaled_as_dt_squared_holds_the_wall_jet_at_half_the_step():
+    # alpha = 0.0025 at dt = 0.0005 s is the time scale dt / sqrt(alpha) = 0.01 s of the
+    # default's alpha = 0.01 at dt = 0.001 s: the run completes (R/d 0.729 to its receded stop)
+    # where alpha = 0.01 diverges. Bound: it completes, and its run-up stays within the
+    # three series' range at the finest spacings (R/d 0.65-0.80; the diverging run read 1.16
+    # at the wall before it failed).
+    rec = _test20_at_half_step(density_relaxation=0.0025)
+    assert rec.status == "completed", rec.status_reason
+    assert 0.65 < np.nanmax(rec.runup) / 0.2 < 0.80
