@@ -1,49 +1,58 @@
 """Hydrostatic dummies under the filtered scheme (tried, not kept; README, "The default scheme:
-filtered"): the flat flume with +-0.1 dr noise for 10 s, the 1:1 slope for 10 s from 1 s, the
-wave for 1 s and tests 5 and 21 from the lattice, one run each, one thread.
+filtered"): issue 7's measures of benchmarks/velocity_filter.py for any scene keys over the
+library's default scheme, one run a call, one thread. Tasks: ``flat`` (the flat flume with
++-0.1 dr noise for 10 s), ``flatclean`` (the same from the lattice), ``slope`` (the 1:1 slope
+for 10 s, displacements from 1 s), ``wave`` (the propagation case for 1 s), ``test5`` and
+``test21`` (one run each from the lattice: the gauge's and the highest particle's R/d).
 
     git apply benchmarks/experiments/hydrostatic_dummies.patch   # adds scene key dummy_pressure
     python benchmarks/experiments/hydrostatic_dummies.py flat dummy_pressure=hydrostatic
-    (tasks: flat, flatclean, slope, wave, test5, test21; key=value pairs are scene keys)
+
+key=value pairs are scene keys (values read as YAML); without the patch the driver runs the
+same measures for any other keys (e.g. ``dt=0.0005 density_relaxation=0.0025``).
 """
-import sys, numpy as np, yaml
-sys.path.insert(0, str(__import__("pathlib").Path(__file__).resolve().parents[2]))
-from isph import scene_from_dict, theory
-from isph._jit import set_threads
-from isph.operators import FLUID, WALL
-from isph.simulation import simulate
-from isph.study import convergence_scene, runup_scene
-set_threads(1)
-cfg = yaml.safe_load(open(__import__("pathlib").Path(__file__).resolve().parents[2] / "config.yaml"))
-keys = dict(a.split("=") for a in sys.argv[2:])
-keys = {k: (float(v) if v.replace('.', '').isdigit() else v) for k, v in keys.items()}
-task = sys.argv[1]
-D, DR = 0.2, 0.02
-if task in ("flat", "slope", "flatclean"):
-    raw = {"dr": DR, "depth": D, "dt": 0.001, "t_end": 10.0, "snapshots": [0.0, 1.0],
-           "structure": "none" if task.startswith("flat") else "1:1", **keys}
-    if task == "flat":
-        raw["perturbation"] = {"amplitude": 0.1, "seed": 1}
-    rec, st, fl = simulate(scene_from_dict(raw))
-    f = st.kind == FLUID
-    k = 0 if task.startswith("flat") else 1
-    disp = np.hypot(st.x[f] - rec.snapshots["x"][k][f], st.z[f] - rec.snapshots["z"][k][f]) / DR
-    rho0 = rec.snapshots["rho"][0][f]
-    vol = (st.mass / st.rho[f]).sum() / (st.mass / rho0).sum() - 1
-    bed = (st.kind == WALL) & (st.z < 0) & (st.x > 3 * DR) & (st.x < fl.x_toe - 3 * DR)
-    print(task, keys, rec.status, f"max {disp.max():.2f} mean {disp.mean():.3f} dr, bed {st.p[bed].mean() / (1000 * 9.81 * D):.4f}, volume {vol:+.2%}")
-elif task == "wave":
-    raw = {**convergence_scene(0.02, cfg["convergence"], cfg.get("scene_defaults")), **keys}
-    rec, _, _ = simulate(scene_from_dict(raw))
-    t, h = np.asarray(rec.time), np.asarray(rec.crest_elevation)
-    a, d = raw["wave"]["amplitude"], raw["depth"]
-    e = np.abs(h[t > 0] - a) / a
-    late = t >= 0.1
-    speed = np.polyfit(t[late], np.asarray(rec.crest_x)[late], 1)[0] / theory.celerity(a, d)
-    print(task, keys, rec.status, f"{np.nanmean(e):.1%} / {np.nanmax(e):.1%}, {speed - 1:+.1%}")
-else:
-    test = int(task[4:])
+import sys
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+HERE = Path(__file__).resolve().parent
+sys.path[:0] = [str(HERE.parents[1]), str(HERE.parent)]
+
+from velocity_filter import ROOT, _still, run_cell  # noqa: E402  (the benchmark's measures)
+
+DEFAULT = {"scheme": "filtered"}  # over velocity_filter.py's base scenes, which say paper
+
+
+def one_runup(keys, test):
+    """R/d of the gauge and of the highest particle of Table 2 test ``test`` from the lattice."""
+    from isph import scene_from_dict
+    from isph.simulation import simulate
+    from isph.study import runup_scene
+
+    cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
     case = next(c for c in cfg["runup"]["cases"] if c["test"] == test)
-    raw = {**runup_scene(case, cfg["runup"], cfg.get("scene_defaults")), **keys}
-    rec, _, _ = simulate(scene_from_dict(raw))
-    print(task, keys, rec.status, f"R/d {np.nanmax(rec.runup) / case['d']:.3f}, particle {np.nanmax(rec.runup_particle) / case['d']:.3f}")
+    rec, _, _ = simulate(scene_from_dict({**runup_scene(case, cfg["runup"],
+                                                        cfg.get("scene_defaults")), **keys}))
+    return (f"{rec.status}, R/d {np.nanmax(rec.runup) / case['d']:.3f}, "
+            f"particle {np.nanmax(rec.runup_particle) / case['d']:.3f}")
+
+
+def main():
+    from isph._jit import set_threads
+
+    set_threads(1)
+    task = sys.argv[1]
+    keys = {**DEFAULT, **{k: yaml.safe_load(v) for k, v in (a.split("=", 1) for a in sys.argv[2:])}}
+    if task == "flatclean":
+        result = _still(keys, "none", 10.0, 0.0)
+    elif task in ("test5", "test21"):
+        result = one_runup(keys, int(task[4:]))
+    else:
+        result = run_cell(keys, task, 10.0)
+    print(task, keys, result)
+
+
+if __name__ == "__main__":
+    main()
