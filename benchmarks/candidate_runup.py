@@ -6,9 +6,12 @@ candidate's scene keys on top, one member on the lattice, one thread a run, two 
     free_surface_gradient: corrected, density_relaxation: 0.01, waterline_walls: extrapolated,
     velocity_filter: 0.1, solid_layout: lattice
 
-(README, "The velocity filter and the solid on the lattice"). The table puts the gauge's and
-the highest particle's largest R/d beside the committed ``results/runup.nc`` (the paper's
-scheme), Eq. 25 and Hall & Watts.
+(README, "The velocity filter and the solid on the lattice"): the preset ``scheme: filtered``,
+isph.parameters.SCHEMES, over the paper's scheme. The table puts the gauge's and the highest
+particle's largest R/d beside the committed ``results/runup.nc``, Eq. 25 and Hall & Watts.
+``benchmarks/candidate_runup.txt`` was made when that file was the paper's scheme's; since
+c3c45ab the study runs the filtered scheme, so without ``--set`` the two columns now agree and
+the benchmark compares a variant of it with the study.
 
     python benchmarks/candidate_runup.py [--set KEY=VALUE ...] [--jobs 2] [--table FILE]
 
@@ -30,8 +33,10 @@ import xarray as xr
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
-CANDIDATE = {"free_surface_gradient": "corrected", "density_relaxation": 0.01,
-             "waterline_walls": "extrapolated", "velocity_filter": 0.1, "solid_layout": "lattice"}
+sys.path.insert(0, str(ROOT))
+from isph.parameters import SCHEMES  # noqa: E402
+
+CANDIDATE = dict(SCHEMES["filtered"])  # the five keys of the default scheme
 
 
 def run_case(test, keys):
@@ -43,8 +48,7 @@ def run_case(test, keys):
     set_threads(1)
     cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
     case = next(c for c in cfg["runup"]["cases"] if c["test"] == test)
-    # the paper's scheme under the keys (the candidate's keys are the library's default since
-    # scheme: filtered; both rows stay explicit)
+    # the keys over the paper's scheme, so that each of the five is the candidate's or --set's
     raw = {**runup_scene(case, cfg["runup"], cfg.get("scene_defaults")), "scheme": "paper", **keys}
     rec, _, _ = simulate(scene_from_dict(raw))
     d = case["d"]
