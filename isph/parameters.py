@@ -39,11 +39,6 @@ SCHEMES = {
 DEFAULT_SCHEME = "filtered"
 
 
-def _preset_text(name: str) -> str:
-    """The values of scheme ``name``, in the order of SCHEMES (for the key table)."""
-    return ", ".join(f"{v:g}" if isinstance(v, float) else str(v) for v in SCHEMES[name].values())
-
-
 class SceneError(ValueError):
     """A scene key is missing, unknown or out of its allowed range."""
 
@@ -99,9 +94,9 @@ KEYS = {
     "density": ("kg/m3", "0 < density <= 1e5", 1000.0, "reference density rho0"),
     "gravity": ("m/s2", "0 < gravity <= 100", 9.81, "gravitational acceleration g"),
     "scheme": ("-", " | ".join(SCHEMES), DEFAULT_SCHEME,
-               "the defaults of the five keys below: filtered (this project's scheme: "
-               f"{_preset_text('filtered')}; README, \"The scheme\") or paper (Memarzadeh & "
-               f"Hejazi 2012: {_preset_text('paper')}); a key given itself overrides its preset"),
+               "the defaults of the five keys below: filtered (this project's scheme: corrected, "
+               "0.01, extrapolated, lattice, 0.1; README, \"The scheme\") or paper (Memarzadeh & "
+               "Hejazi 2012: doubled, 0, ppe, lines, 0); a key given itself overrides its preset"),
     "free_surface_gradient": ("-", "doubled | corrected", SCHEMES[DEFAULT_SCHEME]["free_surface_gradient"],
                               "surface particles: twice Eq. 16 (paper, Section 3.1) or a "
                               "kernel-corrected gradient (not the paper's)"),
