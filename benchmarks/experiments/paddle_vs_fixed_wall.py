@@ -7,7 +7,8 @@ README, "The default scheme: filtered". One thread; about 1 min for tests 4 and 
 
     python benchmarks/experiments/paddle_vs_fixed_wall.py 4 10 [key=value ...]
 
-key=value pairs are scene keys over every run (e.g. scheme=paper).
+key=value pairs are scene keys over every run, values read as YAML (e.g. scheme=paper,
+velocity_filter=0.2).
 """
 import sys
 from pathlib import Path
@@ -28,7 +29,7 @@ def main():
     set_threads(1)
     cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
     tests = [int(a) for a in sys.argv[1:] if "=" not in a]
-    keys = dict(a.split("=", 1) for a in sys.argv[1:] if "=" in a)
+    keys = {k: yaml.safe_load(v) for k, v in (a.split("=", 1) for a in sys.argv[1:] if "=" in a)}
     for test in tests:
         case = next(c for c in cfg["runup"]["cases"] if c["test"] == test)
         table2 = {**runup_scene(case, cfg["runup"], cfg.get("scene_defaults")), **keys}
