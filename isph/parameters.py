@@ -24,19 +24,27 @@ WATERLINE_WALLS = ("ppe", "extrapolated")
 SOLID_LAYOUTS = ("lines", "lattice")
 STOPS = ("t_end", "receded")
 
-# The scheme presets: the defaults of the five scheme options, by scene key `scheme`. "paper"
-# is Memarzadeh & Hejazi (2012) as ALGORITHM.md builds it; "filtered" is the scheme of issue 7
-# (README, "The scheme"): the kernel-corrected surface gradient, a weak density relaxation, the
-# waterline walls' hydrostatic extrapolation, the solid on the fluid's lattice and the
-# linear-preserving velocity filter at eps = 0.1.
+# The scheme presets: the defaults of the scheme options, by scene key `scheme`. "paper" is
+# Memarzadeh & Hejazi (2012) as ALGORITHM.md builds it; "filtered" is the scheme of issue 7
+# (README, "The scheme"): the kernel-corrected surface gradient, a weak density relaxation on a
+# time scale of 0.01 s, the waterline walls' hydrostatic extrapolation, the solid on the fluid's
+# lattice and the linear-preserving velocity filter at eps = 0.1. The relaxation is one option
+# in two forms, a fraction per step (density_relaxation) or a time scale
+# (density_relaxation_time); a preset sets at most one of them non-zero.
 SCHEMES = {
-    "filtered": {"free_surface_gradient": "corrected", "density_relaxation": 0.01,
-                 "waterline_walls": "extrapolated", "solid_layout": "lattice",
-                 "velocity_filter": 0.1},
+    "filtered": {"free_surface_gradient": "corrected", "density_relaxation": 0.0,
+                 "density_relaxation_time": 0.01, "waterline_walls": "extrapolated",
+                 "solid_layout": "lattice", "velocity_filter": 0.1},
     "paper": {"free_surface_gradient": "doubled", "density_relaxation": 0.0,
-              "waterline_walls": "ppe", "solid_layout": "lines", "velocity_filter": 0.0},
+              "density_relaxation_time": 0.0, "waterline_walls": "ppe", "solid_layout": "lines",
+              "velocity_filter": 0.0},
 }
 DEFAULT_SCHEME = "filtered"
+
+
+def _preset_text(name: str) -> str:
+    """The values of scheme ``name``, in the order of SCHEMES (for the key table)."""
+    return ", ".join(f"{v:g}" if isinstance(v, float) else str(v) for v in SCHEMES[name].values())
 
 
 class SceneError(ValueError):
@@ -94,15 +102,22 @@ KEYS = {
     "density": ("kg/m3", "0 < density <= 1e5", 1000.0, "reference density rho0"),
     "gravity": ("m/s2", "0 < gravity <= 100", 9.81, "gravitational acceleration g"),
     "scheme": ("-", " | ".join(SCHEMES), DEFAULT_SCHEME,
-               "the defaults of the five keys below: filtered (this project's scheme: corrected, "
-               "0.01, extrapolated, lattice, 0.1; README, \"The scheme\") or paper (Memarzadeh & "
-               "Hejazi 2012: doubled, 0, ppe, lines, 0); a key given itself overrides its preset"),
+               "the defaults of the six keys below: filtered (this project's scheme: "
+               f"{_preset_text('filtered')}; README, \"The scheme\") or paper (Memarzadeh & "
+               f"Hejazi 2012: {_preset_text('paper')}); a key given itself overrides its preset"),
     "free_surface_gradient": ("-", "doubled | corrected", SCHEMES[DEFAULT_SCHEME]["free_surface_gradient"],
                               "surface particles: twice Eq. 16 (paper, Section 3.1) or a "
                               "kernel-corrected gradient (not the paper's)"),
     "density_relaxation": ("-", "0 <= density_relaxation <= 1",
                            SCHEMES[DEFAULT_SCHEME]["density_relaxation"],
-                           "alpha of the PPE density-error relaxation (0: the paper's source)"),
+                           "alpha, the fraction of the density error the PPE source relaxes per "
+                           "step (0: the paper's source); its pressure grows as 1/dt^2, so "
+                           "density_relaxation_time is the form that holds as dt shrinks"),
+    "density_relaxation_time": ("s", "0 <= density_relaxation_time <= 100",
+                                SCHEMES[DEFAULT_SCHEME]["density_relaxation_time"],
+                                "tau, the time scale of the same relaxation: alpha = "
+                                "min(1, (dt/tau)^2) at every step, the same pull whatever dt "
+                                "(0: none; give it or density_relaxation, not both)"),
     "waterline_walls": ("-", " | ".join(WATERLINE_WALLS), SCHEMES[DEFAULT_SCHEME]["waterline_walls"],
                         "wet wall particles at the waterline (kernel sum below beta rho_ref): a "
                         "PPE row of Eq. 17 (paper) or the hydrostatic extrapolation of their "
@@ -160,6 +175,7 @@ class Scene:
     gravity: float = 9.81
     free_surface_gradient: str = SCHEMES[DEFAULT_SCHEME]["free_surface_gradient"]
     density_relaxation: float = SCHEMES[DEFAULT_SCHEME]["density_relaxation"]
+    density_relaxation_time: float = SCHEMES[DEFAULT_SCHEME]["density_relaxation_time"]
     waterline_walls: str = SCHEMES[DEFAULT_SCHEME]["waterline_walls"]
     velocity_filter: float = SCHEMES[DEFAULT_SCHEME]["velocity_filter"]
     solid_layout: str = SCHEMES[DEFAULT_SCHEME]["solid_layout"]
@@ -181,7 +197,7 @@ class Scene:
                                  "t_end", "dt", "cfl", "dt_max", "output_interval", "beta",
                                  "h_over_dr", "viscosity", "density", "gravity",
                                  "free_surface_gradient", "density_relaxation",
-                                 "waterline_walls", "solid_layout", "velocity_filter",
+                                 "density_relaxation_time", "waterline_walls", "solid_layout", "velocity_filter",
                                  "name")}
         out["snapshots"] = list(d["snapshots"])
         out["snapshot_interval"] = d["snapshot_interval"]
@@ -352,9 +368,20 @@ def scene_from_dict(raw: dict) -> Scene:
     surface_gradient = _choice("free_surface_gradient",
                                raw.get("free_surface_gradient", preset["free_surface_gradient"]),
                                SURFACE_GRADIENTS)
+    # One option in two forms: the form given overrides the preset's other form.
+    given = [k for k in ("density_relaxation", "density_relaxation_time") if k in raw]
     relaxation = _number("density_relaxation",
-                         raw.get("density_relaxation", preset["density_relaxation"]),
+                         raw.get("density_relaxation",
+                                 0.0 if given else preset["density_relaxation"]),
                          KEYS["density_relaxation"][1], lo=0, hi=1)
+    relaxation_time = _number("density_relaxation_time",
+                              raw.get("density_relaxation_time",
+                                      0.0 if given else preset["density_relaxation_time"]),
+                              KEYS["density_relaxation_time"][1], lo=0, hi=100)
+    if relaxation > 0 and relaxation_time > 0:
+        _fail("density_relaxation_time", relaxation_time,
+              f"0 when density_relaxation = {relaxation:g} is given: the relaxation is a "
+              "fraction per step or a time scale, not both")
     waterline_walls = _choice("waterline_walls",
                               raw.get("waterline_walls", preset["waterline_walls"]), WATERLINE_WALLS)
     velocity_filter_eps = _number("velocity_filter",
@@ -384,7 +411,7 @@ def scene_from_dict(raw: dict) -> Scene:
                  output_interval=output_interval, beta=beta, h_over_dr=h_over_dr,
                  viscosity=viscosity, density=density, gravity=gravity,
                  free_surface_gradient=surface_gradient, density_relaxation=relaxation,
-                 waterline_walls=waterline_walls, velocity_filter=velocity_filter_eps,
+                 density_relaxation_time=relaxation_time, waterline_walls=waterline_walls, velocity_filter=velocity_filter_eps,
                  solid_layout=solid_layout,
                  perturbation=perturbation,
                  perturbation_seed=seed, ppe_solver=solver,

@@ -65,6 +65,7 @@ def constants_for(scene: Scene, mass: float) -> Constants:
                      ppe_rtol=scene.ppe_rtol, ppe_max_iter=scene.ppe_max_iter,
                      corrected_surface_gradient=scene.free_surface_gradient == "corrected",
                      density_relaxation=scene.density_relaxation,
+                     density_relaxation_time=scene.density_relaxation_time,
                      extrapolated_waterline_walls=scene.waterline_walls == "extrapolated",
                      velocity_filter=scene.velocity_filter,
                      dr=scene.dr)

@@ -13,7 +13,10 @@ to still water and to the solitary wave):
   (exact for a linear pressure field) instead of twice Eq. 16;
 - ``density_relaxation = alpha > 0``: the PPE source of fluid rows gains
   alpha (rho_ref - rho0_i) / (rho_ref dt^2), which pulls accumulated density error back
-  towards rho_ref (alpha = 1 is the density-invariant source of Shao & Lo 2003).
+  towards rho_ref (alpha = 1 is the density-invariant source of Shao & Lo 2003). Its pressure
+  grows as 1/dt^2 at a fixed alpha; ``density_relaxation_time = tau > 0`` is the same term on a
+  time scale, alpha = min(1, (dt/tau)^2) (:func:`relaxation_fraction`), whose source
+  (rho_ref - rho0_i) / (rho_ref tau^2) does not depend on dt.
 
 A third, ``waterline_walls = "extrapolated"``, gives the wet wall particles at the waterline
 (intermediate kernel sum below beta rho_ref) the hydrostatic extrapolation of their fluid
@@ -66,9 +69,18 @@ class Constants:
     ppe_max_iter: int
     corrected_surface_gradient: bool = False
     density_relaxation: float = 0.0
+    density_relaxation_time: float = 0.0  # tau [s] of relaxation_fraction (0: alpha as given)
     extrapolated_waterline_walls: bool = False
     velocity_filter: float = 0.0  # eps of operators.velocity_filter (0: none, the paper's)
     dr: float | None = None   # initial particle spacing [m] (sizes the neighbour search)
+
+
+def relaxation_fraction(c: Constants, dt: float) -> float:
+    """alpha of the density relaxation at step dt: as given, or (dt/tau)^2 from its time scale
+    tau, at most 1 (the whole density error in one step, Shao & Lo's source)."""
+    if c.density_relaxation_time > 0.0:
+        return min(1.0, (dt / c.density_relaxation_time) ** 2)
+    return c.density_relaxation
 
 
 @exact
@@ -263,7 +275,7 @@ def advance(state: Particles, c: Constants, dt: float, flume: Flume,
     if c.extrapolated_waterline_walls:  # wet walls at the waterline: Adami's extrapolation
         extrapolated = (kind == WALL) & ~free_surface & short
     sol = work.ppe.solve(kind, parent, free_surface, start_s, index_s, coeff, rho0, rho_star, dt,
-                         state.p, relaxation=c.density_relaxation, rho_ref=c.rho_ref,
+                         state.p, relaxation=relaxation_fraction(c, dt), rho_ref=c.rho_ref,
                          clock=clock, extrapolated=extrapolated, x=x_star, z=z_star, h=c.h,
                          gravity=c.gravity)
 

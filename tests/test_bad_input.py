@@ -53,6 +53,11 @@ def with_(**changes):
     (with_(scheme="paper", velocity_filter=2.0), ["'velocity_filter'", "2.0"]),
     (with_(velocity_filter=1.5), ["'velocity_filter'", "1.5", "0 <= velocity_filter <= 1"]),
     (with_(velocity_filter=-0.1), ["'velocity_filter'", "-0.1"]),
+    (with_(density_relaxation_time=-0.01), ["'density_relaxation_time'", "-0.01",
+                                            "0 <= density_relaxation_time <= 100"]),
+    (with_(density_relaxation_time=101.0), ["'density_relaxation_time'", "101.0"]),
+    (with_(density_relaxation=0.01, density_relaxation_time=0.01),
+     ["'density_relaxation_time'", "density_relaxation = 0.01", "not both"]),
     (with_(perturbation={"amplitude": 0.2}), ["'perturbation.amplitude'", "0.2",
                                               "0 <= amplitude <= 0.1"]),
     (with_(perturbation={"amplitude": 0.01, "seed": -1}), ["'perturbation.seed'", "-1",
@@ -105,22 +110,35 @@ def test_far_too_large_dt_diverges_with_a_readable_file(tmp_path):
     assert not list(tmp_path.glob("*.part"))
 
 
-def test_scheme_presets_the_five_options_and_a_given_key_overrides_its_preset():
-    options = ("free_surface_gradient", "density_relaxation", "waterline_walls", "solid_layout",
-               "velocity_filter")
+def test_scheme_presets_the_six_options_and_a_given_key_overrides_its_preset():
+    options = ("free_surface_gradient", "density_relaxation", "density_relaxation_time",
+               "waterline_walls", "solid_layout", "velocity_filter")
     default, paper = scene_from_dict(GOOD), scene_from_dict(with_(scheme="paper"))
-    assert [getattr(default, k) for k in options] == ["corrected", 0.01, "extrapolated",
+    assert [getattr(default, k) for k in options] == ["corrected", 0.0, 0.01, "extrapolated",
                                                       "lattice", 0.1]
-    assert [getattr(paper, k) for k in options] == ["doubled", 0.0, "ppe", "lines", 0.0]
+    assert [getattr(paper, k) for k in options] == ["doubled", 0.0, 0.0, "ppe", "lines", 0.0]
     mixed = scene_from_dict(with_(scheme="paper", velocity_filter=0.2))
-    assert [getattr(mixed, k) for k in options] == ["doubled", 0.0, "ppe", "lines", 0.2]
+    assert [getattr(mixed, k) for k in options] == ["doubled", 0.0, 0.0, "ppe", "lines", 0.2]
+    # the relaxation is one option in two forms: the form given replaces the preset's
+    per_step = scene_from_dict(with_(density_relaxation=0.2))
+    assert (per_step.density_relaxation, per_step.density_relaxation_time) == (0.2, 0.0)
+    off = scene_from_dict(with_(density_relaxation=0.0))
+    assert (off.density_relaxation, off.density_relaxation_time) == (0.0, 0.0)
+    slow = scene_from_dict(with_(scheme="paper", density_relaxation_time=0.05))
+    assert (slow.density_relaxation, slow.density_relaxation_time) == (0.0, 0.05)
     # the dict holds the resolved options, not the preset: it reads back the same scene
     # under either scheme default, and the paper's scene given key by key is the same scene
-    for sc in (default, paper, mixed):
+    for sc in (default, paper, mixed, per_step, off, slow):
         d = sc.to_dict()
         assert "scheme" not in d
         assert scene_from_dict(d) == sc
         assert scene_from_dict({**d, "scheme": "paper"}) == sc
     explicit = with_(free_surface_gradient="doubled", density_relaxation=0.0,
-                     waterline_walls="ppe", solid_layout="lines", velocity_filter=0.0)
+                     density_relaxation_time=0.0, waterline_walls="ppe", solid_layout="lines",
+                     velocity_filter=0.0)
     assert scene_from_dict(explicit) == paper
+    # a scene file written before the time scale (its five options, alpha 0.01 per step)
+    # reads back as that scene, not with the time scale added to it
+    old = {**default.to_dict(), "density_relaxation": 0.01}
+    old.pop("density_relaxation_time")
+    assert scene_from_dict(old).density_relaxation_time == 0.0

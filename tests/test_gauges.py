@@ -199,7 +199,7 @@ def test_tongue_gauges_ignore_a_lone_drop(structure):
         "+0.10 dr over 2 s; issue 7)")), "8:1", "vertical"])
 def test_still_water_runup_within_a_tenth_of_a_spacing_with_the_default_scheme(structure):
     # Issue 7's gauge bound, met where the water itself holds still: the default scheme
-    # (`scheme: filtered`: the corrected surface gradient, density relaxation 0.01, the
+    # (`scheme: filtered`: the corrected surface gradient, density relaxation on 0.01 s, the
     # waterline walls extrapolated, the velocity filter at 0.1 and the solid on the fluid
     # lattice; README, "The velocity filter and the solid on the lattice"). Every output
     # (0.01 s) of 2 s at dr = 0.02 m; measured -0.090 to +0.082 dr on 1:1, -0.067 to +0.049 on
@@ -207,7 +207,7 @@ def test_still_water_runup_within_a_tenth_of_a_spacing_with_the_default_scheme(s
     # slopes read down to -0.28 to -0.39 dr, the water settling into the staircase gap.
     dr = 0.02
     sc = _still(structure, dr, t_end=2.0, dt=0.001)
-    assert (sc.free_surface_gradient, sc.density_relaxation, sc.waterline_walls,
+    assert (sc.free_surface_gradient, sc.density_relaxation_time, sc.waterline_walls,
             sc.velocity_filter, sc.solid_layout) == ("corrected", 0.01, "extrapolated", 0.1,
                                                      "lattice")
     ds = isph.run_scene(sc, threads=1)

@@ -2,6 +2,7 @@
 theory, the bisection of the time step, runs far past the limit that must end `diverged`
 with the check and the time, and the parameter edges at dr = 0.04 m (each run here takes a
 few seconds on one core)."""
+import dataclasses
 import math
 import os
 from pathlib import Path
@@ -16,6 +17,7 @@ from isph.io import read_netcdf
 from isph.parameters import SceneError
 from isph.scenes import build_flume
 from isph.simulation import Simulation, run_to_file
+from isph.step import relaxation_fraction
 from isph.stability import (Outcome, bisect_time_step, describe_file, finish_run_file,
                             gather_stability, predicted_limits, run_outcome,
                             solitary_wave_energy)
@@ -212,22 +214,35 @@ def _test20_at_half_step(**keys):
     return rec
 
 
+def test_relaxation_time_scale_is_the_per_step_fraction_at_every_step():
+    # alpha = (dt/tau)^2, capped at 1 (Shao & Lo's whole-error source): tau = 0.01 s is
+    # alpha = 0.01 at the study's dt = 0.001 s, 0.0025 at half of it, and 1 from dt = tau on;
+    # the per-step form is alpha whatever dt
+    c = isph.simulation.constants_for(scene_from_dict({
+        "dr": 0.02, "depth": 0.2, "structure": "vertical", "t_end": 0.1, "dt": 0.001}), 0.4)
+    assert c.density_relaxation_time == 0.01 and c.density_relaxation == 0.0
+    for dt, alpha in ((0.001, 0.01), (0.0005, 0.0025), (0.002, 0.04), (0.01, 1.0), (0.02, 1.0)):
+        assert relaxation_fraction(c, dt) == pytest.approx(alpha, rel=1e-12)
+    per_step = dataclasses.replace(c, density_relaxation=0.01, density_relaxation_time=0.0)
+    assert relaxation_fraction(per_step, 0.0005) == relaxation_fraction(per_step, 0.002) == 0.01
+
+
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="the per-step density relaxation's pressure grows as "
-                   "1/dt^2: a detached blob goes to -92 kPa, then +283 kPa, and a particle leaves "
-                   "the flume at t = 0.95 s (issue 7, open)")
 def test_default_scheme_holds_the_wall_jet_at_half_the_step():
+    # The default relaxation is a time scale (tau = 0.01 s): at dt = 0.0005 s it relaxes a
+    # quarter of what it does per step at 0.001 s, so its pressure does not double. The run
+    # completes (R/d 0.729 to its receded stop). Bound: it completes, and its run-up stays
+    # within the three series' range at the finest spacings (R/d 0.65-0.80).
     rec = _test20_at_half_step()
     assert rec.status == "completed", rec.status_reason
+    assert 0.65 < np.nanmax(rec.runup) / 0.2 < 0.80
 
 
 @pytest.mark.slow
-def test_relaxation_scaled_as_dt_squared_holds_the_wall_jet_at_half_the_step():
-    # alpha = 0.0025 at dt = 0.0005 s is the time scale dt / sqrt(alpha) = 0.01 s of the
-    # default's alpha = 0.01 at dt = 0.001 s: the run completes (R/d 0.729 to its receded stop)
-    # where alpha = 0.01 diverges. Bound: it completes, and its run-up stays within the
-    # three series' range at the finest spacings (R/d 0.65-0.80; the diverging run read 1.16
-    # at the wall before it failed).
-    rec = _test20_at_half_step(density_relaxation=0.0025)
-    assert rec.status == "completed", rec.status_reason
-    assert 0.65 < np.nanmax(rec.runup) / 0.2 < 0.80
+def test_per_step_relaxation_diverges_at_half_the_step_and_says_so():
+    # The per-step form at the study's alpha = 0.01: its pressure grows as 1/dt^2, a detached
+    # blob goes to -92 kPa, then +283 kPa, and a particle leaves the flume at t = 0.95 s. The
+    # run must end `diverged` with the check that stopped it and the time, not run on.
+    rec = _test20_at_half_step(density_relaxation=0.01)
+    assert rec.status == "diverged"
+    assert "t = 0.9" in rec.status_reason and "check '" in rec.status_reason, rec.status_reason
