@@ -91,9 +91,8 @@ runup_convergence:
 # members; results/runup_ensemble.nc holds each member's run-up and the spread. dt =
 # dt_over_dr * dr, the second series of runup_convergence. About 20 min of runs (10 on -j2).
 runup_ensemble:
-  # the paper's scheme: results/runup_ensemble.nc was made with it, when it was the default
-  # (the scheme filtered's ensembles are still to be run: remove this line and rerun)
-  scheme: paper
+  # scheme: the library's (filtered) unless given here (scheme: paper gives the paper's
+  # ensembles, as in the README's tables made before the switch)
   amplitude: 0.001
   members: 8
   dt_over_dr: 0.05
@@ -136,8 +135,7 @@ tradeoff:
   # scene_defaults alone: the library's scheme, filtered). "paper" is the paper's scheme (scene
   # key scheme: paper). A candidate scheme is one more line, e.g.
   # `corrected: {scheme: paper, free_surface_gradient: corrected}`; `scheme: all` in a sweep
-  # runs every one. results/tradeoff.nc was made when the paper's scheme was the default (its
-  # "default" entries are the paper's); it is to be rerun (README, "The scheme").
+  # runs every one.
   schemes:
     paper: {scheme: paper}
     # the stabilised options of the README's "The scheme" (better still water, worse wave)
@@ -185,9 +183,7 @@ tradeoff:
 # completes, to hi/lo - 1 <= tol, then runs `past` times beyond it.
 stability:
   base:
-    # the paper's scheme: results/stability.nc was made with it, when it was the default (the
-    # scheme filtered's extremes are still to be run: remove this line and rerun)
-    scheme: paper
+    # the library's scheme (filtered); `scheme: paper` here runs the paper's extremes
     dr: 0.02
     depth: 0.2
     wave: {amplitude: 0.06}

@@ -7,7 +7,8 @@ candidate's scene keys on top, one member on the lattice, one thread a run, two 
     velocity_filter: 0.1, solid_layout: lattice
 
 (README, "The velocity filter and the solid on the lattice"): the preset ``scheme: filtered``,
-isph.parameters.SCHEMES, over the paper's scheme. The table puts the gauge's and the highest
+isph.parameters.SCHEMES, over the paper's scheme (whose relaxation is, since 8e922c1, the time
+scale density_relaxation_time: 0.01 s, the same alpha = 0.01 at the study's dt = 0.001 s). The table puts the gauge's and the highest
 particle's largest R/d beside the committed ``results/runup.nc``, Eq. 25 and Hall & Watts.
 ``benchmarks/candidate_runup.txt`` was made when that file was the paper's scheme's; since
 c3c45ab the study runs the filtered scheme, so without ``--set`` the two columns now agree and
