@@ -13,15 +13,17 @@ scene_defaults:
 # maximum the same (a stop cannot move a maximum reached before it). In 69 series (these 21 and
 # 48 ensemble members) the two measures never both fell below 0.906 of their peaks before
 # either rose higher (benchmarks/receded_fraction.py; README, "What each saving does").
-# paddle_tail: the left end
-# wall is a piston paddle (scene key wave.paddle) and the crest starts where eta is 0.5 a at
-# it, instead of a fixed wall where eta is 0.01 a: 29-33 % fewer particles (23-28 % at 0.3 a),
-# no run-up moved beyond the ensemble spread (benchmarks/paddle_ensembles.py for the paddle at
-# 0.3, benchmarks/variant_ensembles_paddle0.5_*.txt for 0.5 against 0.3; README, "What each
-# saving does"). Those ensembles were of the paper's scheme. With the filtered scheme the
-# members barely differ, and the paddle moves test 4 by -2.4 to -5.7 % (three starts) and
-# test 10 by +4.9 to +5.1 % against the fixed wall: a flume uncertainty of that size at
-# dr = 0.02 m, not yet judged for this scheme (README, "The default scheme: filtered").
+# The left end is a fixed wall, the crest where eta is 0.01 a at it (the flume of the
+# run-up convergence study and the ensembles, so the d = 0.2 m cases here are their
+# dr = 0.02 m runs but for ppe_rtol and receded_fraction). `paddle_tail: X` makes it a piston
+# paddle (scene key wave.paddle) with the crest where eta is X a at it: 16 % fewer particles
+# on d = 0.2 m at 0.1 a, 21 % at 0.2 a, 29 % at 0.5 a. From 395c590 to f8d644d the study ran
+# the paddle at 0.5 a, judged by the paper's scheme's ensembles (spread 1-3.6 %). With the
+# filtered scheme a start moves a run-up by 0.1-0.5 % (results/runup_ensemble.nc), and the
+# paddle moves it by more: at 0.5 a test 4 -5.7 %, test 10 +5.2 %; at 0.2 a -1.9 to +1.9 %;
+# at 0.1 a -1.7 to 0.0 % (test 5 -1.6 to -2.0 % at every tail;
+# benchmarks/experiments/paddle_tail.txt). So the study keeps the wall (README, "What each
+# saving does").
 # ppe_rtol: each step's pressure solve stops at this relative residual (scene key ppe.rtol)
 # instead of the library's 1e-10: a fifth fewer PPE iterations; ensembles with the same starts
 # at both tolerances move the run-ups by 0.0-0.1 % on d = 0.2 m and -2.1 % to +1.9 % on 0.4 m,
@@ -33,7 +35,6 @@ runup:
   t_end: auto
   stop: receded
   receded_fraction: 0.8
-  paddle_tail: 0.5
   ppe_rtol: 1.0e-8
   cases:
     # test, a [m], d [m], slope (vertical:horizontal), particles in the paper's run
