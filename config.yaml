@@ -124,12 +124,12 @@ timestep:
 # Every scheme at every spacing: free while it is the default's scene (shared), about 9 min
 # more once it is not (most of it the three dr = 0.005 m runs).
 # A run with the scene of another study's run (the convergence runs, the run-up convergence
-# runs; not the Table 2 runs, whose flume has a paddle while this study keeps the fixed wall
-# of its reference) uses that file instead of a new run. 109 new runs, estimated ~36 min of core time on one thread by isph.resources' cost per
-# particle-step (about 1.5 times the measured one) and 3 s start each (28 min measured at
-# the last regeneration; isph.resources' us_per_particle_step x particle_count x raw_steps,
-# with u_max = 1 m/s for dt: cfl, over isph.tradeoff.own_runs; the shared runs, among them
-# the run-up convergence study that `runup_reference` reads, are not counted).
+# runs; not the Table 2 runs, whose PPE tolerance and stop are the study's savings while this
+# study keeps the library's, as its reference does) uses that file instead of a new run.
+# 121 new runs with the filtered scheme as the default: 24 min of core time, 14 min on two
+# cores at f8d644d (with the paper's scheme as the default, 109 new runs, 28 min measured in a
+# shared sitting). The shared runs, among them the run-up convergence study that
+# `runup_reference` reads, are not counted.
 tradeoff:
   tests: [5, 21]
   # The scheme axis: named overlays of scene keys over scene_defaults ("default" is

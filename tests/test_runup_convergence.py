@@ -130,13 +130,12 @@ def test_cases_are_taken_from_the_runup_table_by_number():
     with pytest.raises(ValueError, match="no runup_convergence section"):
         runup_convergence_cases(None, config["runup"]["cases"])
     # the dr = 0.02 m scene is the main study's but for its name and the main study's savings
-    # (this study keeps the fixed wall of the flume rule, the library's PPE tolerance and its
-    # receded_fraction)
+    # (this study keeps the library's PPE tolerance and its receded_fraction; both keep the
+    # fixed wall of the flume rule since the filtered scheme showed the paddle's effect)
     scene = runup_convergence_scene(cases[0], 0.02, study, config["scene_defaults"])
     main = runup_scene(cases[0], config["runup"], config["scene_defaults"])
     assert scene.pop("name") != main.pop("name")
-    assert "paddle" not in scene["wave"] and main["wave"].pop("paddle") is True
-    main["wave"].pop("paddle_tail")
+    assert "paddle" not in scene["wave"] and "paddle" not in main["wave"]
     assert main.pop("ppe") == {"rtol": config["runup"]["ppe_rtol"]}  # and its PPE tolerance
     # and its earlier stop (this study stops at the library's half of the peaks)
     assert main.pop("receded_fraction") == config["runup"]["receded_fraction"]

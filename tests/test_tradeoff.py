@@ -224,7 +224,8 @@ def test_plan_shares_the_other_studies_runs():
     by = {e.name: e for e in entries}
     base = by["propagation_dr0.02_base"]
     assert not base.own and base.file == "results/runs/convergence/dr0.02.nc"
-    # Table 2's run has a paddle; the run-up convergence study's fixed-wall run is this scene
+    # Table 2's run has its own PPE tolerance and stop; the run-up convergence study's run is
+    # this scene
     assert by["test5_dr0.02_base"].file == "results/runs/runup_convergence/test05_dr0.02.nc"
     fine = by["test5_dr0.005_base"]
     assert not fine.own and fine.file == "results/runs/runup_convergence/test05_dr0.005.nc"
