@@ -10,6 +10,6 @@ README = Path(__file__).resolve().parents[1] / "README.md"
 def test_readme_key_table_is_the_librarys():
     table = [line for line in keys_table().splitlines() if line.startswith("| `")]
     readme = README.read_text(encoding="utf-8").splitlines()
-    start = readme.index(table[0]) if table[0] in readme else None
-    assert start is not None, f"the README lacks the key table's first row: {table[0]}"
+    assert table[0] in readme, f"the README lacks the key table's first row: {table[0]}"
+    start = readme.index(table[0])
     assert readme[start:start + len(table)] == table

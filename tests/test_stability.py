@@ -24,6 +24,7 @@ from isph.stability import (Outcome, bisect_time_step, describe_file, finish_run
 from isph.study import runup_convergence_scene
 
 from cf import cf_check
+from conftest import scene
 
 BASE = {"dr": 0.04, "depth": 0.2, "wave": {"amplitude": 0.06}, "structure": "none",
         "t_end": 1.0, "dt": 0.001}
@@ -204,7 +205,7 @@ def test_gathered_file_is_cf_compliant(tmp_path):
 def _test20_at_half_step(**keys):
     """Table 2 test 20 (a/d = 0.3 at the vertical wall) in the run-up convergence study's
     fixed-wall flume at dr = 0.01 m and dt = 0.0005 s (the dt/dr = 0.05 s/m series), to just
-    past where it diverges with the default scheme (t = 0.9485 s)."""
+    past where the per-step relaxation of alpha = 0.01 diverges (t = 0.9485 s)."""
     cfg = yaml.safe_load((Path(__file__).resolve().parents[1] / "config.yaml").read_text())
     case = next(c for c in cfg["runup"]["cases"] if c["test"] == 20)
     raw = runup_convergence_scene(case, 0.01, {**cfg["runup_convergence"], "dt": 0.0005},
@@ -218,8 +219,7 @@ def test_relaxation_time_scale_is_the_per_step_fraction_at_every_step():
     # alpha = (dt/tau)^2, capped at 1 (Shao & Lo's whole-error source): tau = 0.01 s is
     # alpha = 0.01 at the study's dt = 0.001 s, 0.0025 at half of it, and 1 from dt = tau on;
     # the per-step form is alpha whatever dt
-    c = isph.simulation.constants_for(scene_from_dict({
-        "dr": 0.02, "depth": 0.2, "structure": "vertical", "t_end": 0.1, "dt": 0.001}), 0.4)
+    c = isph.simulation.constants_for(scene(structure="vertical"), 0.4)
     assert c.density_relaxation_time == 0.01 and c.density_relaxation == 0.0
     for dt, alpha in ((0.001, 0.01), (0.0005, 0.0025), (0.002, 0.04), (0.01, 1.0), (0.02, 1.0)):
         assert relaxation_fraction(c, dt) == pytest.approx(alpha, rel=1e-12)
@@ -230,9 +230,10 @@ def test_relaxation_time_scale_is_the_per_step_fraction_at_every_step():
 @pytest.mark.slow
 def test_default_scheme_holds_the_wall_jet_at_half_the_step():
     # The default relaxation is a time scale (tau = 0.01 s): at dt = 0.0005 s it relaxes a
-    # quarter of what it does per step at 0.001 s, so its pressure does not double. The run
-    # completes (R/d 0.729 to its receded stop). Bound: it completes, and its run-up stays
-    # within the three series' range at the finest spacings (R/d 0.65-0.80).
+    # quarter of what it does per step at 0.001 s, so its pressure does not grow as 1/dt^2.
+    # The run completes (R/d 0.729 in the full run to its receded stop). Bound: it completes,
+    # and its run-up stays within the three series' range at the finest spacings (R/d
+    # 0.65-0.80).
     rec = _test20_at_half_step()
     assert rec.status == "completed", rec.status_reason
     assert 0.65 < np.nanmax(rec.runup) / 0.2 < 0.80
