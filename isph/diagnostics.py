@@ -385,3 +385,31 @@ def blow_up_check(x, z, u, w, p, kind, flume, speed_limit, rho=None):
         return ("velocity bound",
                 f"fluid speed {speed.max():.3g} m/s exceeds {speed_limit:.3g} m/s (10 sqrt(g (d + a)))")
     return None
+
+
+def energy_allowance(wave_energy, potential_energy_0, paddle=False):
+    """The mechanical energy [J/m] a run may gain over its start before :func:`energy_check`
+    calls it a blow-up: half the initial wave's energy, plus 1 % of the fluid's potential
+    energy at t = 0 (above the bed; the floor for still water), plus the wave's energy once
+    more when a paddle moves with the wave (the work it does is at most the energy of the wave
+    it follows).
+
+    With fixed walls, no inflow and viscosity, an incompressible fluid can only lose mechanical
+    energy. The scheme's own wobble stays under 3 % of the wave's energy in every run of the
+    study and 12 % in the trade-off study's coarsest runs; the Courant runs at C = 0.4 that
+    destroy the wave gain 11-14 times it (README, "Stability at the extremes")."""
+    return 0.5 * wave_energy * (3.0 if paddle else 1.0) + 0.01 * potential_energy_0
+
+
+def energy_check(z, u, w, kind, mass, gravity, energy_0, allowance):
+    """("energy bound", why) when the fluid's kinetic plus potential energy exceeds its value at
+    t = 0 (``energy_0`` [J/m]) by more than ``allowance`` [J/m] (:func:`energy_allowance`),
+    else None. A wave the step destroys without a particle passing the speed bound fails here."""
+    b = fluid_budget(z, u, w, None, kind, mass, gravity)
+    gain = b.kinetic + b.potential - energy_0
+    if gain > allowance:
+        return ("energy bound", f"the fluid gained {gain:.4g} J/m of kinetic plus potential "
+                f"energy since t = 0, more than the {allowance:.4g} J/m that the scheme's wobble and a "
+                "paddle's work allow (half the wave's energy, 1 % of the still water's potential "
+                "energy); an incompressible flow cannot gain energy of its own")
+    return None

@@ -369,14 +369,14 @@ def scene_from_dict(raw: dict) -> Scene:
                                raw.get("free_surface_gradient", preset["free_surface_gradient"]),
                                SURFACE_GRADIENTS)
     # One option in two forms: the form given overrides the preset's other form.
-    given = [k for k in ("density_relaxation", "density_relaxation_time") if k in raw]
+    one_given = "density_relaxation" in raw or "density_relaxation_time" in raw
     relaxation = _number("density_relaxation",
                          raw.get("density_relaxation",
-                                 0.0 if given else preset["density_relaxation"]),
+                                 0.0 if one_given else preset["density_relaxation"]),
                          KEYS["density_relaxation"][1], lo=0, hi=1)
     relaxation_time = _number("density_relaxation_time",
                               raw.get("density_relaxation_time",
-                                      0.0 if given else preset["density_relaxation_time"]),
+                                      0.0 if one_given else preset["density_relaxation_time"]),
                               KEYS["density_relaxation_time"][1], lo=0, hi=100)
     if relaxation > 0 and relaxation_time > 0:
         _fail("density_relaxation_time", relaxation_time,

@@ -27,6 +27,7 @@ from .operators import FLUID, density_summation
 from .neighbours import neighbour_list
 from .kernels import SUPPORT
 from .parameters import Scene, scene_from_dict
+from .provenance import code_digest
 from .scenes import Paddle, Particles, build_flume, build_particles
 from .step import Constants, Workspace, advance, reference_density
 
@@ -176,7 +177,19 @@ class Simulation:
         self.face = self.flume.runup_face()
         self.out_times = output_times(scene)
         self.speed_limit = 10.0 * theory.celerity(scene.amplitude, scene.depth, scene.gravity)
+        # the energy bound: the energy at t = 0 from the record (a restart carries it)
+        self.energy_0 = math.nan
+        self.energy_allowance = math.nan
+        if rec.kinetic_energy:
+            self._set_energy_bound()
         self.stopped = ""  # why the run ended before t_end, when a stop criterion fired
+
+    def _set_energy_bound(self):
+        s = self.scene
+        self.energy_0 = self.rec.kinetic_energy[0] + self.rec.potential_energy[0]
+        wave = theory.solitary_wave_energy(s.amplitude, s.depth, s.density, s.gravity)
+        self.energy_allowance = diagnostics.energy_allowance(wave, self.rec.potential_energy[0],
+                                                             paddle=s.paddle)
 
     @classmethod
     def start(cls, scene: Scene) -> "Simulation":
@@ -190,6 +203,7 @@ class Simulation:
         start, index = neighbour_list(state.x, state.z, SUPPORT * sim.c.h)
         state.rho = density_summation(state.x, state.z, start, index, sim.c.mass, sim.c.h)
         _measure(sim.rec, 0.0, state, sim.gauges, scene.gravity)
+        sim._set_energy_bound()
         while sim.snaps and sim.snaps[0] <= 0.0:
             _snapshot(sim.rec, sim.snaps.pop(0), state)
         sim.rec.status = "completed"
@@ -228,10 +242,8 @@ def scene_hash(scene: Scene) -> str:
 
 @functools.lru_cache(maxsize=1)
 def _code_hash() -> str:
-    digest = hashlib.sha256()
-    for path in sorted(Path(__file__).resolve().parent.glob("*.py")):
-        digest.update(path.name.encode() + path.read_bytes())
-    return digest.hexdigest()
+    """The package's code without its docstrings and comments (provenance.code_digest)."""
+    return code_digest()
 
 
 def restart_path(output) -> Path:
@@ -377,15 +389,18 @@ class Snapshots:
 
 
 def step_check(sim: Simulation, report) -> tuple | None:
-    """The checks run after every step: PPE convergence, then the blow-up checks of
-    :func:`isph.diagnostics.blow_up_check`. (name, why) of the first that fails, or None."""
+    """The checks run after every step: PPE convergence, the blow-up checks of
+    :func:`isph.diagnostics.blow_up_check`, then the energy bound of
+    :func:`isph.diagnostics.energy_check`. (name, why) of the first that fails, or None."""
     if not report.ppe_converged:
         return ("PPE not converging",
                 f"relative residual {report.ppe_residual:.3g} after {report.ppe_iterations} "
                 f"iterations (tolerance {sim.scene.ppe_rtol:g})")
     s = sim.state
-    return diagnostics.blow_up_check(s.x, s.z, s.u, s.w, s.p, s.kind, sim.flume, sim.speed_limit,
-                                     rho=s.rho)
+    return (diagnostics.blow_up_check(s.x, s.z, s.u, s.w, s.p, s.kind, sim.flume, sim.speed_limit,
+                                      rho=s.rho)
+            or diagnostics.energy_check(s.z, s.u, s.w, s.kind, s.mass, sim.scene.gravity,
+                                        sim.energy_0, sim.energy_allowance))
 
 
 def simulate(scene: Scene, progress: Progress | None = None, checkpoint: Checkpoint | None = None,

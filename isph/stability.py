@@ -38,6 +38,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from . import theory
+from .theory import solitary_wave_energy  # noqa: F401 (named here by the tests)
 from .parameters import SceneError, scene_from_dict
 
 PAPER_COURANT = 0.1  # C of Eq. 20
@@ -73,12 +74,6 @@ def predicted_limits(raw_scene) -> dict:
     return {"eq20_crest": courant_limit(s.dr, crest_particle_speed(a, d, g)),
             "eq20_celerity": courant_limit(s.dr, theory.celerity(a, d, g)),
             "force": force_limit(s.h, g), "viscous": viscous_limit(s.h, s.viscosity)}
-
-
-def solitary_wave_energy(a, d, density=1000.0, g=theory.G):
-    """Energy of a solitary wave per unit crest width [J/m], kinetic plus potential,
-    E = 8 / (3 sqrt 3) rho g a^(3/2) d^(3/2) (Munk 1949, Ann. N.Y. Acad. Sci. 51, 376)."""
-    return 8.0 / (3.0 * math.sqrt(3.0)) * density * g * a ** 1.5 * d ** 1.5
 
 
 # -- outcomes ------------------------------------------------------------------------------

@@ -76,8 +76,10 @@ class Constants:
 
 
 def relaxation_fraction(c: Constants, dt: float) -> float:
-    """alpha of the density relaxation at step dt: as given, or (dt/tau)^2 from its time scale
-    tau, at most 1 (the whole density error in one step, Shao & Lo's source)."""
+    """alpha [-], the fraction of the density error that the source of the PPE (Eq. 11)
+    relaxes in a step of ``dt`` [s]: ``density_relaxation`` as given, or (dt / tau)^2 from the
+    time scale tau = ``density_relaxation_time`` [s], at most 1 (the whole density error in
+    one step, Shao & Lo's source). With tau the source's pull is the same whatever dt."""
     if c.density_relaxation_time > 0.0:
         return min(1.0, (dt / c.density_relaxation_time) ** 2)
     return c.density_relaxation

@@ -23,6 +23,12 @@ def celerity(a, d, g=G):
     return math.sqrt(g * (d + a))
 
 
+def solitary_wave_energy(a, d, density=1000.0, g=G):
+    """Energy of a solitary wave per unit crest width [J/m], kinetic plus potential,
+    E = 8 / (3 sqrt 3) rho g a^(3/2) d^(3/2) (Munk 1949, Ann. N.Y. Acad. Sci. 51, 376)."""
+    return 8.0 / (3.0 * math.sqrt(3.0)) * density * g * a ** 1.5 * d ** 1.5
+
+
 def surface(x, t, a, d, x0=0.0, g=G):
     """Surface elevation eta(x, t) = a sech^2(k (x - x0 - c t)) [m] of Eq. 21."""
     k = wavenumber(a, d)

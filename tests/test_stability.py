@@ -28,7 +28,8 @@ from conftest import scene
 
 BASE = {"dr": 0.04, "depth": 0.2, "wave": {"amplitude": 0.06}, "structure": "none",
         "t_end": 1.0, "dt": 0.001}
-CHECKS = {"PPE not converging", "non-finite values", "particle left the flume", "velocity bound"}
+CHECKS = {"PPE not converging", "non-finite values", "particle left the flume", "velocity bound",
+          "energy bound"}
 E_WAVE = solitary_wave_energy(0.06, 0.2)  # 19.9 J/m
 # |volume change| of a sound 1 s run at dr = 0.04 m: the default loses 1.5 % (the fluid
 # compresses), beta = 0.81 gains 4.2 % (more surface particles at P = 0); 6 % leaves room
@@ -113,6 +114,27 @@ def test_far_past_the_limit_diverges_with_check_and_time(tmp_path, dt):
     assert o.status == "diverged" and o.check in CHECKS and o.reason
     assert 0 < o.t_divergence <= 1.0 and o.t_divergence == pytest.approx(o.n_steps * dt)
     assert ds.sizes["snapshot_time"] == 1 and ds.snapshot_time.values[-1] == pytest.approx(o.t_divergence)
+
+
+def test_courant_step_that_destroys_the_wave_stops_at_the_energy_bound():
+    """dt: cfl with C = 0.4 at dr = 0.04 m takes a first step of 0.038 s, past the limit, and
+    the wave is destroyed without a particle passing the speed bound: until the energy bound,
+    the run completed with a mean crest error of 112 % and the fluid 269 J/m (13.5 wave
+    energies) above its start (results/tradeoff.nc at f8d644d). It must stop at that step."""
+    raw = dict(BASE, dt="cfl", cfl=0.4, dt_max=0.05)
+    o = run_outcome(raw)
+    assert o.status == "diverged" and o.check == "energy bound", o.line()
+    assert o.n_steps <= 3 and "gained" in o.reason
+    # and with half that Courant number the same wave keeps well inside the bound
+    ok = run_outcome(dict(raw, cfl=0.2))
+    assert ok.status == "completed" and ok.energy_change < 0.1 * E_WAVE, ok.line()
+
+
+def test_energy_allowance_is_half_the_wave_and_a_percent_of_the_still_water():
+    from isph.diagnostics import energy_allowance
+    assert energy_allowance(E_WAVE, 300.0) == pytest.approx(0.5 * E_WAVE + 3.0)
+    assert energy_allowance(E_WAVE, 300.0, paddle=True) == pytest.approx(1.5 * E_WAVE + 3.0)
+    assert energy_allowance(0.0, 300.0) == pytest.approx(3.0)  # still water: the floor alone
 
 
 def test_injected_nan_is_described_with_its_time(monkeypatch):
@@ -242,8 +264,11 @@ def test_default_scheme_holds_the_wall_jet_at_half_the_step():
 @pytest.mark.slow
 def test_per_step_relaxation_diverges_at_half_the_step_and_says_so():
     # The per-step form at the study's alpha = 0.01: its pressure grows as 1/dt^2, a detached
-    # blob goes to -92 kPa, then +283 kPa, and a particle leaves the flume at t = 0.95 s. The
+    # blob goes to -92 kPa, then +283 kPa, and a particle would leave the flume at t = 0.95 s;
+    # the energy bound stops it first, at t = 0.837 s (52 J/m gained, 16 J/m allowed). The
     # run must end `diverged` with the check that stopped it and the time, not run on.
     rec = _test20_at_half_step(density_relaxation=0.01)
     assert rec.status == "diverged"
-    assert "t = 0.9" in rec.status_reason and "check '" in rec.status_reason, rec.status_reason
+    assert "check 'energy bound'" in rec.status_reason, rec.status_reason
+    t = float(rec.status_reason.split("t = ")[1].split(" s")[0])
+    assert 0.8 < t < 0.96, rec.status_reason

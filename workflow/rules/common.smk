@@ -7,18 +7,14 @@ from pathlib import Path
 import yaml
 
 from isph.plots import FIGURE_SOURCES
+from isph.provenance import code_digest
 from isph.study import (convergence_run_scene, runup_scene, timestep_scene,
                         timesteps_run_as_convergence)
 
 
 def _solver_hash(skip=()):
-    digest = hashlib.sha256()
-    for path in sorted((Path(workflow.basedir) / "isph").glob("*.py")):
-        if path.name in skip:
-            continue
-        digest.update(path.name.encode())
-        digest.update(path.read_bytes())
-    return digest.hexdigest()[:16]
+    # the code of isph/ without docstrings and comments: editing those reruns nothing
+    return code_digest(Path(workflow.basedir) / "isph", skip)[:16]
 
 
 # drawing, run-up convergence and trade-off code cannot change a run: editing it redraws or
