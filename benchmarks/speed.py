@@ -7,8 +7,10 @@ each stage of the step, PPE iterations per step and the process's peak memory.
 
     python benchmarks/speed.py [--out benchmarks/speed.txt] [--pysph PEER/bin/python]
                                [--only propagation-0.02 ...] [--t-end 1.0]
+                               [--scheme filtered|paper] [--label TEXT]
 
-Each run is a fresh process. With ``--pysph`` the peer's SISPH application
+The scenes are the study's, with the library's scheme (filtered) unless ``--scheme`` names
+another preset of the scene key ``scheme``. Each run is a fresh process. With ``--pysph`` the peer's SISPH application
 (../shared/peers/pysph/solitary_wave.py, the same propagation case) runs at dr = 0.02 and
 0.01 m on one thread in the same sitting, right after ours at that spacing, and its
 microseconds per particle-step are printed beside ours with the ratio. The machine is shared:
@@ -35,7 +37,7 @@ STAGES = ("neighbours", "densities", "prediction", "assembly", "AMG setup", "PPE
           "correction", "diagnostics")
 
 
-def scene_of(case: str, dr: float, t_end: float | None) -> dict:
+def scene_of(case: str, dr: float, t_end: float | None, scheme: str | None = None) -> dict:
     import yaml
 
     from isph.study import convergence_scene, runup_scene
@@ -58,14 +60,16 @@ def scene_of(case: str, dr: float, t_end: float | None) -> dict:
         sc = runup_scene(c, dict(without_table2_savings(cfg["runup"]), dr=dr),
                          cfg.get("scene_defaults"))
         sc["t_end"] = t_end or 0.3
+    if scheme:
+        sc["scheme"] = scheme
     return sc
 
 
-def one(case: str, dr: float, threads: int, t_end: float | None) -> dict:
+def one(case: str, dr: float, threads: int, t_end: float | None, scheme: str | None) -> dict:
     """In this (fresh) process: compile on a two-step run, then time the run."""
     from isph import run_scene
 
-    sc = scene_of(case, dr, t_end)
+    sc = scene_of(case, dr, t_end, scheme)
     t0 = time.perf_counter()
     run_scene(dict(sc, t_end=2 * sc["dt"], output_interval=sc["dt"]), threads=threads)
     compile_s = time.perf_counter() - t0
@@ -135,12 +139,13 @@ def main():
     ap.add_argument("--threads", nargs="*", type=int, default=[1, 2])
     ap.add_argument("--t-end", type=float, default=None, help="shorten the runs [s]")
     ap.add_argument("--label", default="", help="a label for the rows (e.g. the version)")
+    ap.add_argument("--scheme", default=None, help="the scene key scheme (default: the library's)")
     ap.add_argument("--one", nargs=3, help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.one:
         _capture_stages()
         case, dr, threads = args.one
-        print(json.dumps(one(case, float(dr), int(threads), args.t_end)))
+        print(json.dumps(one(case, float(dr), int(threads), args.t_end, args.scheme)))
         return
     runs = [("propagation", 0.02), ("propagation", 0.01), ("propagation", 0.005), ("test3", 0.02)]
     if args.only:
@@ -155,6 +160,8 @@ def main():
             cmd = [sys.executable, __file__, "--one", case, str(dr), str(threads)]
             if args.t_end:
                 cmd += ["--t-end", str(args.t_end)]
+            if args.scheme:
+                cmd += ["--scheme", args.scheme]
             out = subprocess.run(cmd, capture_output=True, text=True, check=False)
             if out.returncode != 0:
                 print(f"| {case} | {dr:g} | {threads} | failed: {out.stderr.strip().splitlines()[-1:]} |")
