@@ -396,8 +396,9 @@ def energy_allowance(wave_energy, potential_energy_0, paddle=False):
 
     With fixed walls, no inflow and viscosity, an incompressible fluid can only lose mechanical
     energy. The scheme's own wobble stays under 3 % of the wave's energy in every run of the
-    study and 12 % in the trade-off study's coarsest runs; the Courant runs at C = 0.4 that
-    destroy the wave gain 11-14 times it (README, "Stability at the extremes")."""
+    study's Table 2, run-up series, ensembles and stability settings, and under 35 % in the
+    trade-off study's coarsest runs (dr = 0.04 m, dt = 0.02 s); the Courant runs at C = 0.4
+    that destroyed the wave gained 11-14 times the allowance (README, "Reliability")."""
     return 0.5 * wave_energy * (3.0 if paddle else 1.0) + 0.01 * potential_energy_0
 
 

@@ -38,7 +38,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from . import theory
-from .theory import solitary_wave_energy  # noqa: F401 (named here by the tests)
+from .theory import solitary_wave_energy
 from .parameters import SceneError, scene_from_dict
 
 PAPER_COURANT = 0.1  # C of Eq. 20
