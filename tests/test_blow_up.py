@@ -37,7 +37,8 @@ CASES += [("p", -math.inf, "solid", "non-finite values", "non-finite p"),
           ("z", 50.0, "fluid", "particle left the flume", "outside the flume"),
           ("x", 40.0, "fluid", "particle left the flume", "outside the flume"),
           # one particle at 8 m/s, under the speed bound of 16 m/s, carries 51 J/m: more than
-          # the energy bound allows this scene (half its wave's 19.9 J/m and 1 % of 322 J/m)
+          # the energy bound allows this scene (14.2 J/m: half its wave's 19.9 J/m and 1 % of
+          # its still water's 427 J/m)
           ("u", 8.0, "fluid", "energy bound", "gained")]
 
 
