@@ -102,10 +102,11 @@ def test_eq20_prediction():
 
 @pytest.mark.parametrize("dt", [0.06, 0.08])
 def test_far_past_the_limit_diverges_with_check_and_time(tmp_path, dt):
-    """The bisected limit at dr = 0.04 m is 0.0265 s (0.0274 s diverged; README, stability
-    table); 0.06 and 0.08 s (2.3 and 3 times past it, 6 and 8 times Eq. 20) must stop as
-    diverged, with a check, a time within the run and the failed state written, never
-    complete or hang. (5 times past it is 0.13 s, above what the dt key allows.)"""
+    """The bisected limit at dr = 0.04 m is 0.0218 s (0.0225 s diverged; README, stability
+    table; the paper's scheme: 0.0265 s); 0.06 and 0.08 s (2.8 and 3.7 times past it, 6 and 8
+    times Eq. 20) must stop as diverged, with a check, a time within the run and the failed
+    state written, never complete or hang. (5 times past it is 0.11 s, above what the dt key
+    allows.)"""
     out = tmp_path / "run.nc"
     with open(os.devnull, "w") as log:
         assert run_to_file(dict(BASE, dt=dt), out, threads=1, log=log, progress=False) == "diverged"
