@@ -20,7 +20,7 @@ from isph.simulation import Simulation, run_to_file
 from isph.step import relaxation_fraction
 from isph.stability import (Outcome, bisect_time_step, describe_file, finish_run_file,
                             gather_stability, predicted_limits, run_outcome,
-                            solitary_wave_energy)
+                            solitary_wave_energy, split_reason)
 from isph.study import runup_convergence_scene
 
 from cf import cf_check
@@ -270,6 +270,5 @@ def test_per_step_relaxation_diverges_at_half_the_step_and_says_so():
     # run must end `diverged` with the check that stopped it and the time, not run on.
     rec = _test20_at_half_step(density_relaxation=0.01)
     assert rec.status == "diverged"
-    assert "check 'energy bound'" in rec.status_reason, rec.status_reason
-    t = float(rec.status_reason.split("t = ")[1].split(" s")[0])
-    assert 0.8 < t < 0.96, rec.status_reason
+    assert split_reason(rec.status_reason)[0] == "energy bound", rec.status_reason
+    assert 0.8 < rec.step_time[-1] < 0.96, rec.status_reason
