@@ -31,6 +31,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from datetime import datetime, timezone
 from pathlib import Path
 
 import yaml
@@ -218,7 +219,12 @@ def main():
                     times[spin, label].append(timed(scenes[scene], folder, spin=spin, **kw))
                     print(f"spin {spin:>7d}  {label:34s} {times[spin, label][-1]:7.2f} s",
                           flush=True)
-    lines = ["| waiting | run | wall, median [s] | min | max |", "| --- | --- | --- | --- | --- |"]
+    from isph.provenance import git_commit
+
+    lines = [f"# threads, {datetime.now(timezone.utc).isoformat(timespec='minutes')}, git {git_commit()[:12]}, "
+             f"{os.cpu_count()} cores, command: python benchmarks/threads.py {' '.join(sys.argv[1:])}; "
+             "the propagation case of config.yaml (the default scheme)", "",
+             "| waiting | run | wall, median [s] | min | max |", "| --- | --- | --- | --- | --- |"]
     summary = []
     for spin in args.spin:
         wait = "passive (default)" if spin == 0 else f"GOMP_SPINCOUNT={spin}"
