@@ -35,6 +35,8 @@ from pathlib import Path
 
 import numpy as np
 
+from still_rows import face_pressure, row_pressures
+
 ROOT = Path(__file__).resolve().parents[1]
 DEPTH, RHO, G = 0.2, 1000.0, 9.81
 
@@ -55,15 +57,8 @@ def measure(dr: float, t_end: float, scheme: str | None) -> dict:
     inner = (st.x > 3 * dr) & (st.x < fl.x_toe - 3 * dr)
     fluid = (st.kind == FLUID) & inner
     bed = (st.kind == WALL) & (st.z < 0.5 * dr) & (st.z > -dr) & inner
-    n_rows = int(round(DEPTH / dr))
-    rows = []
-    for k in range(n_rows):
-        r = fluid & (np.abs(st.z - (k + 0.5) * dr) < 0.3 * dr)
-        if r.any():
-            rows.append((st.z[r].mean(), st.p[r].mean()))
-    z, p = np.array(rows).T
-    (z1, z2), (p1, p2) = z[:2], p[:2]
-    face = p1 - (p2 - p1) / (z2 - z1) * z1
+    z, p = row_pressures(st.z, st.p, fluid, dr, int(round(DEPTH / dr)))
+    face = face_pressure(z, p)
     if len(z) >= 6:  # at least two rows between the two at the bed and the two at the surface
         slope, icpt = np.polyfit(z[2:-2], p[2:-2], 1)
     else:

@@ -39,6 +39,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from still_rows import face_pressure, row_pressures
+
 ROOT = Path(__file__).resolve().parents[1]
 # every variant is the paper's scheme with its keys (the library's default is scheme: filtered)
 STILL = {"dr": 0.02, "depth": 0.2, "dt": 0.001, "scheme": "paper"}
@@ -78,12 +80,9 @@ def _still(keys, structure, t_end, noise):
     bed = (st.kind == WALL) & (st.z < 0) & (st.x > 3 * dr) & (st.x < fl.x_toe - 3 * dr)
     volume = (st.mass / st.rho[f]).sum() / (st.mass / rec.snapshots["rho"][0][f]).sum() - 1
     rho_g_d = 1000.0 * 9.81 * STILL["depth"]
-    # the pressure at the bed face z = 0 read from the water: the mean pressures of the two
-    # fluid rows above it (centres near dr/2 and 3 dr/2, the same x range), extrapolated
+    # the pressure at the bed face z = 0 read from the water (the same x range)
     inner = f & (st.x > 3 * dr) & (st.x < fl.x_toe - 3 * dr)
-    rows = [inner & (np.abs(st.z - (k + 0.5) * dr) < 0.3 * dr) for k in (0, 1)]
-    (z1, p1), (z2, p2) = [(st.z[r].mean(), st.p[r].mean()) for r in rows]
-    face = p1 - (p2 - p1) / (z2 - z1) * z1
+    face = face_pressure(*row_pressures(st.z, st.p, inner, dr, 2))
     return (f"{disp.max():.2f} / {disp.mean():.3f} dr, bed {st.p[bed].mean() / rho_g_d:.3f} "
             f"(water at the face {face / rho_g_d:.3f}), volume {volume:+.2%}"
             + ("" if rec.status == "completed" else f", {rec.status}"))

@@ -128,7 +128,8 @@ def main(argv=None) -> int:
                       help="figures to draw, e.g. fig4 fig6 (default: all)")
     anim = sub.add_parser("animate", help="draw a run's snapshots as a GIF (or MP4 with ffmpeg)")
     anim.add_argument("run", help="a run's netCDF file with snapshots")
-    anim.add_argument("-o", "--output", required=True, help="RUN.gif, or RUN.mp4 where ffmpeg exists")
+    anim.add_argument("-o", "--output", required=True,
+                      help="RUN.gif, or RUN.mp4 where ffmpeg exists")
     anim.add_argument("--colour", "--color", choices=["pressure", "speed"], default="pressure",
                       help="colour the fluid particles by pressure or speed (default: pressure)")
     anim.add_argument("--fps", type=float, default=8, help="frames per second (default: 8)")

@@ -251,38 +251,47 @@ def gather_runup_convergence(paths, cases, spacings, config_text="", steps=None,
                               "1 when the run is one of the three finest completed runs that the "
                               "gauge estimate uses", flag_values=np.array([0, 1], np.int8),
                               flag_meanings="not_used used"),
-        "n_particles": v(("test", "dr"), grid("n_particles", np.int32), "1", "particles in this run"),
+        "n_particles": v(("test", "dr"), grid("n_particles", np.int32), "1",
+                         "particles in this run"),
         "wall_time_s": v(("test", "dr"), grid("wall_time_s"), "s", "wall-clock time of the run"),
         "dt": v(("test", "dr"), grid("scene_dt", float, np.nan), "s", "time step of the run"),
     }
-    for suffix, est, what in (("", gauge, "run-up gauge"), ("_particle", particle, "highest particle")):
+    for suffix, est, what in (("", gauge, "run-up gauge"),
+                              ("_particle", particle, "highest particle")):
         data.update({
             f"order_observed{suffix}": v(("test",), _per_test(est, "order_observed"), "1",
-                                         f"observed order of convergence of R/d with spacing ({what})"),
+                                         f"observed order of convergence of R/d with spacing "
+                                         f"({what})"),
             f"order{suffix}": v(("test",), _per_test(est, "order"), "1",
                                 f"order used for extrapolation and GCI ({what}; the formal order "
                                 f"{FORMAL_ORDER:g} when convergence_flag{suffix} is not monotone)"),
             f"safety_factor{suffix}": v(("test",), _per_test(est, "safety_factor"), "1",
                                         f"factor of safety Fs of the GCI ({what})"),
             f"runup_over_d_extrapolated{suffix}": v(("test",), _per_test(est, "extrapolated"), "1",
-                                                    f"Richardson-extrapolated R/d at zero spacing ({what})"),
+                                                    f"Richardson-extrapolated R/d at zero "
+                                                    f"spacing ({what})"),
             f"gci_fine{suffix}": v(("test",), _per_test(est, "gci_fine"), "1",
-                                   f"grid convergence index of the finest spacing, relative ({what})"),
+                                   f"grid convergence index of the finest spacing, relative "
+                                   f"({what})"),
             f"runup_over_d_uncertainty{suffix}": v(("test",), _per_test(est, "uncertainty"), "1",
                                                    f"GCI band half-width about the finest R/d: the "
-                                                   f"zero-spacing R/d lies within finest +- this ({what})"),
+                                                   f"zero-spacing R/d lies within finest +- this "
+                                                   f"({what})"),
             f"runup_over_d_finest{suffix}": v(("test",), _per_test(est, "fine"), "1",
                                               f"R/d at the finest completed spacing ({what})"),
             f"convergence_flag{suffix}": v(("test",), np.array([e.flag for e in est], np.int8),
-                                           None, f"kind of convergence of R/d with spacing ({what})",
+                                           None,
+                                           f"kind of convergence of R/d with spacing ({what})",
                                            **flag_attrs),
         })
     ext = _per_test(gauge, "extrapolated")
     data.update({
         "paper_fit_runup_over_d": v(("test",), eq25, "1",
-                                    "the paper's fit R/d = 2.95 (a/d)^2 + 1.11 (a/d) + 0.05 (Eq. 25)"),
-        "hall_watts_runup_over_d": v(("test",), hw, "1", "Hall and Watts (1953) R/d = 3.1 (a/d)^1.15 "
-                                                          "(Eq. 24), 1:1 slope only"),
+                                    "the paper's fit R/d = 2.95 (a/d)^2 + 1.11 (a/d) + 0.05 "
+                                    "(Eq. 25)"),
+        "hall_watts_runup_over_d": v(("test",), hw, "1",
+                                     "Hall and Watts (1953) R/d = 3.1 (a/d)^1.15 (Eq. 24), 1:1 "
+                                     "slope only"),
         "relative_difference_paper_fit": v(("test",), (ext - eq25) / eq25, "1",
                                            "(extrapolated R/d - Eq. 25) / Eq. 25 (run-up gauge)"),
         "relative_difference_hall_watts": v(("test",), (ext - hw) / hw, "1",

@@ -141,7 +141,8 @@ def _levels_on_grid(gx, z_hi, z_lo, step, x, z, is_fluid, vol, h, xmin, zmin, si
             phi = _phi_at(gx[k], zc, x, z, is_fluid, vol, h, xmin, zmin, size, ncx, ncz,
                           cell_start, order)
             if phi >= 0.5:
-                out[k] = zc + (phi - 0.5) / (phi - prev_phi) * (prev_z - zc) if phi > prev_phi else zc
+                out[k] = (zc + (phi - 0.5) / (phi - prev_phi) * (prev_z - zc) if phi > prev_phi
+                          else zc)
                 break
             prev_z = zc
             prev_phi = phi
@@ -383,7 +384,8 @@ def blow_up_check(x, z, u, w, p, kind, flume, speed_limit, rho=None):
     speed = np.hypot(u[fluid], w[fluid])
     if speed.size and speed.max() > speed_limit:
         return ("velocity bound",
-                f"fluid speed {speed.max():.3g} m/s exceeds {speed_limit:.3g} m/s (10 sqrt(g (d + a)))")
+                f"fluid speed {speed.max():.3g} m/s exceeds {speed_limit:.3g} m/s "
+                f"(10 sqrt(g (d + a)))")
     return None
 
 
@@ -410,7 +412,7 @@ def energy_check(z, u, w, kind, mass, gravity, energy_0, allowance):
     gain = b.kinetic + b.potential - energy_0
     if gain > allowance:
         return ("energy bound", f"the fluid gained {gain:.4g} J/m of kinetic plus potential "
-                f"energy since t = 0, more than the {allowance:.4g} J/m that the scheme's wobble and a "
-                "paddle's work allow (half the wave's energy, 1 % of the still water's potential "
-                "energy); an incompressible flow cannot gain energy of its own")
+                f"energy since t = 0, more than the {allowance:.4g} J/m that the scheme's wobble "
+                "and a paddle's work allow (half the wave's energy, 1 % of the still water's "
+                "potential energy); an incompressible flow cannot gain energy of its own")
     return None

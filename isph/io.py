@@ -143,8 +143,8 @@ def build_dataset(scene, flume, state, rec) -> xr.Dataset:
     attrs.update(_scene_attributes(scene))
     attrs.update({
         "max_runup": float(np.nanmax(runup)) if runup.size and np.isfinite(runup).any() else np.nan,
-        "max_runup_particle": (float(np.nanmax(runup_p)) if runup_p.size and np.isfinite(runup_p).any()
-                               else np.nan),
+        "max_runup_particle": (float(np.nanmax(runup_p))
+                               if runup_p.size and np.isfinite(runup_p).any() else np.nan),
         "status": rec.status,
         "status_reason": rec.status_reason or "none",
         "n_particles": int(n),
@@ -180,7 +180,8 @@ def check_output_path(path) -> Path:
     the folder when missing; raises :class:`OutputError` naming the path."""
     path = Path(path)
     if path.is_dir():
-        raise OutputError(f"output {path} is a directory; give a file name such as {path / 'run.nc'}")
+        raise OutputError(f"output {path} is a directory; give a file name such as "
+                          f"{path / 'run.nc'}")
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
     except OSError as err:

@@ -64,7 +64,8 @@ def viscous_acceleration(x, z, u, w, rho, kind, start, index, mass, mu, h, eta):
             dz = z[i] - z[j]
             gx, gz = grad_w(dx, dz, h)
             rs = rho[i] + rho[j]
-            f = 4.0 * mass * 2.0 * mu * (dx * gx + dz * gz) / (rs * rs * (dx * dx + dz * dz + eta * eta))
+            f = (4.0 * mass * 2.0 * mu * (dx * gx + dz * gz)
+                 / (rs * rs * (dx * dx + dz * dz + eta * eta)))
             sx += f * (u[i] - u[j])
             sz += f * (w[i] - w[j])
         ax[i] = sx
@@ -221,8 +222,9 @@ def velocity_filter(x, z, u, w, kind, start, index, volume, h, eps):
     average with its local linear part taken out, so that a linear velocity field (a uniform
     current, a shear, a tongue thinning along a slope) is left exactly as it is, while a
     mode a few spacings long is damped by about eps a step and a wave of wavenumber k only by
-    about eps (k h)^2 a step (README, "The new lead"). Where B_i is near-singular (|det| <= 0.1: water
-    one or two particles thick) the gradient is taken as zero and the plain average acts.
+    about eps (k h)^2 a step (README, "The new lead"). Where B_i is near-singular
+    (|det| <= 0.1: water one or two particles thick) the gradient is taken as zero and the plain
+    average acts.
     Walls and dummies keep their values.
     """
     n = x.shape[0]

@@ -59,7 +59,8 @@ KEYS = {
     "wave.amplitude": ("m", f"0 <= amplitude <= {SOLITARY_LIMIT} * depth", 0.0,
                        "solitary-wave amplitude a; 0 (or no `wave`) is still water"),
     "wave.velocity": ("-", "paper | steady", "paper",
-                      "initial velocity: Eq. 22 u = eta sqrt(g/d) (paper) or u = c eta/(d+eta) (steady)"),
+                      "initial velocity: Eq. 22 u = eta sqrt(g/d) (paper) or "
+                      "u = c eta/(d+eta) (steady)"),
     "wave.theory": ("-", " | ".join(WAVE_THEORIES), "first_order",
                     "initial wave: Eq. 21 surface, velocity by wave.velocity, hydrostatic pressure "
                     "(first_order), or Grimshaw's (1971) third-order surface, u, w and pressure "
@@ -67,7 +68,8 @@ KEYS = {
     "wave.tail": ("-", "0.001 <= tail <= 0.1", 0.01,
                   "the flume rule's tail: where eta has fallen to this fraction of a (see README)"),
     "wave.crest_x": ("m", "auto | 0 < crest_x < flume length", "auto",
-                     "initial crest position; auto: where the tail is below 1 % of a at the end wall"),
+                     "initial crest position; auto: where the tail is below 1 % of a at the "
+                     "end wall"),
     "wave.paddle": ("-", "false | true", False,
                     "the left end wall is a piston moving with the wave's velocity at its face "
                     "(Goring 1978; not the paper's), so the flume need not hold the wave's back "
@@ -78,22 +80,27 @@ KEYS = {
     "structure": ("-", " | ".join(STRUCTURES), REQUIRED,
                   "plane structure at the right end, slope vertical:horizontal; none: flat flume"),
     "structure_height": ("m", "auto | structure_height > 0", "auto",
-                         "crest of the structure above still water; auto: 4 a + 3 dr (at least d/2)"),
+                         "crest of the structure above still water; auto: 4 a + 3 dr "
+                         "(at least d/2)"),
     "flume_length": ("m", "auto | flume_length >= 4 dr", "auto",
-                     "left wall to the structure's toe (or to the right end wall for none); see README"),
+                     "left wall to the structure's toe (or to the right end wall for none); "
+                     "see README"),
     "t_end": ("s", "0 < t_end <= 1000", REQUIRED, "simulated time"),
-    "dt": ("s", "0 < dt <= 0.1 | cfl", REQUIRED, "fixed time step, or cfl for the Courant limit of Eq. 20"),
-    "cfl": ("-", "0 < cfl <= 1", 0.1, "Courant number C of Eq. 20 (dt = C dr / u_max), with dt: cfl"),
+    "dt": ("s", "0 < dt <= 0.1 | cfl", REQUIRED,
+           "fixed time step, or cfl for the Courant limit of Eq. 20"),
+    "cfl": ("-", "0 < cfl <= 1", 0.1,
+            "Courant number C of Eq. 20 (dt = C dr / u_max), with dt: cfl"),
     "dt_max": ("s", "0 < dt_max <= 0.1", 0.001, "largest step with dt: cfl"),
-    "snapshots": ("s", "each 0 <= t <= t_end", [], "times at which every particle's state is written"),
+    "snapshots": ("s", "each 0 <= t <= t_end", [],
+                  "times at which every particle's state is written"),
     "stop": ("-", " | ".join(STOPS), "t_end",
              "run to t_end, or stop earlier once the run-up has peaked and drawn back (receded)"),
     "receded_fraction": ("-", "0 < receded_fraction < 1", 0.5,
                          "with stop: receded, the run ends once both run-up measures have "
                          "fallen below this fraction of their peaks"),
     "snapshot_interval": ("s", "0 (none) | 0 < snapshot_interval <= t_end", 0.0,
-                          "also write every particle's state at 0, interval, 2 interval, ... <= t_end "
-                          "(for animations)"),
+                          "also write every particle's state at 0, interval, 2 interval, ... "
+                          "<= t_end (for animations)"),
     "output_interval": ("s", "0 < output_interval <= t_end", 0.01,
                         "interval of the time series (crest, run-up)"),
     "beta": ("-", "0.8 < beta < 0.99", 0.97, "free-surface parameter of Eq. 19"),
@@ -105,7 +112,8 @@ KEYS = {
                "the defaults of the six keys below: filtered (this project's scheme: "
                f"{_preset_text('filtered')}; README, \"The scheme\") or paper (Memarzadeh & "
                f"Hejazi 2012: {_preset_text('paper')}); a key given itself overrides its preset"),
-    "free_surface_gradient": ("-", "doubled | corrected", SCHEMES[DEFAULT_SCHEME]["free_surface_gradient"],
+    "free_surface_gradient": ("-", "doubled | corrected",
+                              SCHEMES[DEFAULT_SCHEME]["free_surface_gradient"],
                               "surface particles: twice Eq. 16 (paper, Section 3.1) or a "
                               "kernel-corrected gradient (not the paper's)"),
     "density_relaxation": ("-", "0 <= density_relaxation <= 1",
@@ -118,7 +126,8 @@ KEYS = {
                                 "tau, the time scale of the same relaxation: alpha = "
                                 "min(1, (dt/tau)^2) at every step, the same pull whatever dt "
                                 "(0: none; give it or density_relaxation, not both)"),
-    "waterline_walls": ("-", " | ".join(WATERLINE_WALLS), SCHEMES[DEFAULT_SCHEME]["waterline_walls"],
+    "waterline_walls": ("-", " | ".join(WATERLINE_WALLS),
+                        SCHEMES[DEFAULT_SCHEME]["waterline_walls"],
                         "wet wall particles at the waterline (kernel sum below beta rho_ref): a "
                         "PPE row of Eq. 17 (paper) or the hydrostatic extrapolation of their "
                         "fluid neighbours (Adami et al. 2012, not the paper's)"),
@@ -126,7 +135,8 @@ KEYS = {
                      "wall and dummy particles on lines along each face (lines, the paper's) or "
                      "on the fluid's square lattice, the face midway between two lines of sites "
                      "(lattice, not the paper's; the 1:1 toe moved by dr/2 for it)"),
-    "velocity_filter": ("-", "0 <= velocity_filter <= 1", SCHEMES[DEFAULT_SCHEME]["velocity_filter"],
+    "velocity_filter": ("-", "0 <= velocity_filter <= 1",
+                        SCHEMES[DEFAULT_SCHEME]["velocity_filter"],
                         "eps of a particle-scale velocity filter that leaves linear velocity "
                         "fields alone (not the paper's; see README); 0: none (the paper's)"),
     "perturbation.amplitude": ("-", "0 <= amplitude <= 0.1", 0.0,
@@ -138,7 +148,8 @@ KEYS = {
     "ppe.solver": ("-", " | ".join(PPE_SOLVERS), "amg",
                    "PPE solver: BiCGSTAB with an algebraic-multigrid V-cycle (amg) or a Jacobi "
                    "preconditioner (jacobi), or SuperLU (direct)"),
-    "ppe.rtol": ("-", "0 < rtol <= 1e-3", 1.0e-10, "relative residual at which the PPE solve stops"),
+    "ppe.rtol": ("-", "0 < rtol <= 1e-3", 1.0e-10,
+                 "relative residual at which the PPE solve stops"),
     "ppe.max_iter": ("-", "1 <= max_iter <= 100000", 2000, "iteration limit of the PPE solve"),
     "name": ("-", "any text", "", "a label carried into the output"),
 }
@@ -197,21 +208,22 @@ class Scene:
                                  "t_end", "dt", "cfl", "dt_max", "output_interval", "beta",
                                  "h_over_dr", "viscosity", "density", "gravity",
                                  "free_surface_gradient", "density_relaxation",
-                                 "density_relaxation_time", "waterline_walls", "solid_layout", "velocity_filter",
-                                 "name")}
+                                 "density_relaxation_time", "waterline_walls", "solid_layout",
+                                 "velocity_filter", "name")}
         out["snapshots"] = list(d["snapshots"])
         out["snapshot_interval"] = d["snapshot_interval"]
         out["stop"] = d["stop"]
-        if d["receded_fraction"] != 0.5:  # absent: the default (a default scene's dict is unchanged)
+        # absent: the default (a default scene's dict is unchanged)
+        if d["receded_fraction"] != 0.5:
             out["receded_fraction"] = d["receded_fraction"]
-        out["wave"] = {"amplitude": d["amplitude"], "velocity": d["velocity"], "theory": d["theory"],
-                       "tail": d["tail"],
-                       "crest_x": d["crest_x"]}
+        out["wave"] = {"amplitude": d["amplitude"], "velocity": d["velocity"],
+                       "theory": d["theory"], "tail": d["tail"], "crest_x": d["crest_x"]}
         if d["paddle"]:  # absent: a fixed end wall (a default scene's dict is unchanged)
             out["wave"].update(paddle=True, paddle_tail=d["paddle_tail"])
         if d["perturbation"] > 0:  # absent: the lattice (a default scene's dict is unchanged)
             out["perturbation"] = {"amplitude": d["perturbation"], "seed": d["perturbation_seed"]}
-        out["ppe"] = {"solver": d["ppe_solver"], "rtol": d["ppe_rtol"], "max_iter": d["ppe_max_iter"]}
+        out["ppe"] = {"solver": d["ppe_solver"], "rtol": d["ppe_rtol"],
+                      "max_iter": d["ppe_max_iter"]}
         return out
 
 
@@ -289,29 +301,32 @@ def _section(raw, name, allowed_keys):
 def scene_from_dict(raw: dict) -> Scene:
     """Validate a scene given as a (nested) mapping and return a :class:`Scene`."""
     if not isinstance(raw, dict):
-        raise SceneError(f"a scene must be a mapping of keys (dr, depth, structure, t_end, dt, ...), "
-                         f"got {type(raw).__name__}")
+        raise SceneError(f"a scene must be a mapping of keys (dr, depth, structure, t_end, dt, "
+                         f"...), got {type(raw).__name__}")
     top_keys = {k.split(".")[0] for k in KEYS}
     unknown = sorted(set(raw) - top_keys, key=str)
     if unknown:
-        _fail(unknown[0], raw[unknown[0]], "unknown key; allowed keys are " + ", ".join(sorted(top_keys)))
+        _fail(unknown[0], raw[unknown[0]],
+              "unknown key; allowed keys are " + ", ".join(sorted(top_keys)))
     for key, (_u, allowed, default, _d) in KEYS.items():
         if default is REQUIRED and key not in raw:
             raise SceneError(f"scene key '{key}' is missing: it is required ({allowed})")
 
     depth = _number("depth", raw["depth"], KEYS["depth"][1], lo=0, hi=100, lo_open=True)
-    dr = _number("dr", raw["dr"], f"0 < dr <= depth/4 = {depth / 4:g}", lo=0, hi=depth / 4, lo_open=True)
+    dr = _number("dr", raw["dr"], f"0 < dr <= depth/4 = {depth / 4:g}", lo=0, hi=depth / 4,
+                 lo_open=True)
     wave = _section(raw, "wave", ("amplitude", "velocity", "theory", "tail", "crest_x", "paddle",
                                   "paddle_tail"))
     amp_max = SOLITARY_LIMIT * depth
     amplitude = _number("wave.amplitude", wave.get("amplitude", 0.0),
-                        f"0 <= amplitude <= {SOLITARY_LIMIT} * depth = {amp_max:g} (solitary-wave limit)",
+                        f"0 <= amplitude <= {SOLITARY_LIMIT} * depth = {amp_max:g} "
+                        f"(solitary-wave limit)",
                         lo=0, hi=amp_max)
     velocity = _choice("wave.velocity", wave.get("velocity", "paper"), VELOCITY_PROFILES)
     theory = _choice("wave.theory", wave.get("theory", "first_order"), WAVE_THEORIES)
     if theory == "grimshaw" and velocity != "paper":
-        _fail("wave.velocity", velocity, "only with wave.theory: first_order; wave.theory: grimshaw "
-              "sets its own velocity (leave wave.velocity out)")
+        _fail("wave.velocity", velocity, "only with wave.theory: first_order; wave.theory: "
+              "grimshaw sets its own velocity (leave wave.velocity out)")
     crest_x = _auto_or_number("wave.crest_x", wave.get("crest_x", "auto"), "auto or crest_x > 0", 0)
     tail = _number("wave.tail", wave.get("tail", 0.01), KEYS["wave.tail"][1], lo=0.001, hi=0.1)
     paddle = wave.get("paddle", False)
@@ -330,7 +345,8 @@ def scene_from_dict(raw: dict) -> Scene:
     structure_height = _auto_or_number("structure_height", raw.get("structure_height", "auto"),
                                        "auto or structure_height > 0", 0)
     flume_length = _auto_or_number("flume_length", raw.get("flume_length", "auto"),
-                                   f"auto or flume_length >= 4 dr = {4 * dr:g}", 4 * dr, lo_open=False)
+                                   f"auto or flume_length >= 4 dr = {4 * dr:g}", 4 * dr,
+                                   lo_open=False)
     t_end = _number("t_end", raw["t_end"], KEYS["t_end"][1], lo=0, hi=1000, lo_open=True)
     dt = raw["dt"]
     if dt != "cfl":
@@ -338,11 +354,13 @@ def scene_from_dict(raw: dict) -> Scene:
         if dt > t_end:
             _fail("dt", dt, f"dt <= t_end = {t_end:g}")
     cfl = _number("cfl", raw.get("cfl", 0.1), KEYS["cfl"][1], lo=0, hi=1, lo_open=True)
-    dt_max = _number("dt_max", raw.get("dt_max", 0.001), KEYS["dt_max"][1], lo=0, hi=0.1, lo_open=True)
+    dt_max = _number("dt_max", raw.get("dt_max", 0.001), KEYS["dt_max"][1], lo=0, hi=0.1,
+                     lo_open=True)
     snaps = raw.get("snapshots", []) or []
     if not isinstance(snaps, (list, tuple)):
         _fail("snapshots", snaps, "a list of times in s")
-    snapshots = tuple(sorted(_number("snapshots", s, f"each snapshot time within 0 <= t <= t_end = {t_end:g}",
+    snapshots = tuple(sorted(_number("snapshots", s,
+                                     f"each snapshot time within 0 <= t <= t_end = {t_end:g}",
                                      lo=0, hi=t_end) for s in snaps))
     snapshot_interval = _number("snapshot_interval", raw.get("snapshot_interval", 0.0),
                                 f"0 (none) or 0 < snapshot_interval <= t_end = {t_end:g}", lo=0,
@@ -355,15 +373,20 @@ def scene_from_dict(raw: dict) -> Scene:
                                KEYS["receded_fraction"][1], lo=0, hi=1, lo_open=True,
                                hi_open=True)
     output_interval = _number("output_interval", raw.get("output_interval", 0.01),
-                              f"0 < output_interval <= t_end = {t_end:g}", lo=0, hi=t_end, lo_open=True)
+                              f"0 < output_interval <= t_end = {t_end:g}", lo=0, hi=t_end,
+                              lo_open=True)
     if t_end / output_interval > 1e6:
         _fail("output_interval", output_interval,
               f"at most 1e6 outputs, output_interval >= t_end / 1e6 = {t_end / 1e6:g}")
-    beta = _number("beta", raw.get("beta", 0.97), KEYS["beta"][1], lo=0.8, hi=0.99, lo_open=True, hi_open=True)
+    beta = _number("beta", raw.get("beta", 0.97), KEYS["beta"][1], lo=0.8, hi=0.99, lo_open=True,
+                   hi_open=True)
     h_over_dr = _number("h_over_dr", raw.get("h_over_dr", 1.2), KEYS["h_over_dr"][1], lo=1, hi=2)
-    viscosity = _number("viscosity", raw.get("viscosity", 1e-6), KEYS["viscosity"][1], lo=0, hi=0.01)
-    density = _number("density", raw.get("density", 1000.0), KEYS["density"][1], lo=0, hi=1e5, lo_open=True)
-    gravity = _number("gravity", raw.get("gravity", 9.81), KEYS["gravity"][1], lo=0, hi=100, lo_open=True)
+    viscosity = _number("viscosity", raw.get("viscosity", 1e-6), KEYS["viscosity"][1], lo=0,
+                        hi=0.01)
+    density = _number("density", raw.get("density", 1000.0), KEYS["density"][1], lo=0, hi=1e5,
+                      lo_open=True)
+    gravity = _number("gravity", raw.get("gravity", 9.81), KEYS["gravity"][1], lo=0, hi=100,
+                      lo_open=True)
     preset = SCHEMES[_choice("scheme", raw.get("scheme", DEFAULT_SCHEME), tuple(SCHEMES))]
     surface_gradient = _choice("free_surface_gradient",
                                raw.get("free_surface_gradient", preset["free_surface_gradient"]),
@@ -383,7 +406,8 @@ def scene_from_dict(raw: dict) -> Scene:
               f"0 when density_relaxation = {relaxation:g} is given: the relaxation is a "
               "fraction per step or a time scale, not both")
     waterline_walls = _choice("waterline_walls",
-                              raw.get("waterline_walls", preset["waterline_walls"]), WATERLINE_WALLS)
+                              raw.get("waterline_walls", preset["waterline_walls"]),
+                              WATERLINE_WALLS)
     velocity_filter_eps = _number("velocity_filter",
                                   raw.get("velocity_filter", preset["velocity_filter"]),
                                   KEYS["velocity_filter"][1], lo=0, hi=1)
@@ -396,14 +420,16 @@ def scene_from_dict(raw: dict) -> Scene:
                          "a whole number, 0 <= seed < 2**32", 0, 2 ** 32 - 1)
     ppe = _section(raw, "ppe", ("solver", "rtol", "max_iter"))
     solver = _choice("ppe.solver", ppe.get("solver", "amg"), PPE_SOLVERS)
-    rtol = _number("ppe.rtol", ppe.get("rtol", 1e-10), KEYS["ppe.rtol"][1], lo=0, hi=1e-3, lo_open=True)
+    rtol = _number("ppe.rtol", ppe.get("rtol", 1e-10), KEYS["ppe.rtol"][1], lo=0, hi=1e-3,
+                   lo_open=True)
     max_iter = _whole_number("ppe.max_iter", ppe.get("max_iter", 2000),
                              "a whole number, 1 <= max_iter <= 100000", 1, 100000)
     name = raw.get("name", "")
     if not isinstance(name, str):
         _fail("name", name, "a text label")
     return Scene(dr=dr, depth=depth, structure=structure, t_end=t_end, dt=dt, amplitude=amplitude,
-                 velocity=velocity, theory=theory, crest_x=crest_x, structure_height=structure_height,
+                 velocity=velocity, theory=theory, crest_x=crest_x,
+                 structure_height=structure_height,
                  flume_length=flume_length, cfl=cfl, dt_max=dt_max, snapshots=snapshots,
                  snapshot_interval=snapshot_interval, stop=stop,
                  receded_fraction=receded_fraction, tail=tail,
@@ -411,7 +437,8 @@ def scene_from_dict(raw: dict) -> Scene:
                  output_interval=output_interval, beta=beta, h_over_dr=h_over_dr,
                  viscosity=viscosity, density=density, gravity=gravity,
                  free_surface_gradient=surface_gradient, density_relaxation=relaxation,
-                 density_relaxation_time=relaxation_time, waterline_walls=waterline_walls, velocity_filter=velocity_filter_eps,
+                 density_relaxation_time=relaxation_time, waterline_walls=waterline_walls,
+                 velocity_filter=velocity_filter_eps,
                  solid_layout=solid_layout,
                  perturbation=perturbation,
                  perturbation_seed=seed, ppe_solver=solver,

@@ -70,9 +70,9 @@ def fig2(conv, stem):
     fig, ax = plt.subplots(figsize=(7, 4))
     a = conv.attrs["amplitude_m"]
     for k, dr in enumerate(conv.dr.values):
-        ax.plot(conv.time, conv.crest_elevation[k], label=(f"dr = {dr:g} m: E mean {float(conv.error_mean[k]):.1%}, "
-                                                           f"max {float(conv.error_max[k]):.1%}"
-                                                           f" ({conv.status.values[k]})"))
+        ax.plot(conv.time, conv.crest_elevation[k],
+                label=(f"dr = {dr:g} m: E mean {float(conv.error_mean[k]):.1%}, "
+                       f"max {float(conv.error_max[k]):.1%} ({conv.status.values[k]})"))
     ax.axhline(a, color="k", ls="--", label=f"analytic a = {a:g} m")
     ax.set_xlabel("time [s]")
     ax.set_ylabel("crest elevation above still water H [m]")
@@ -175,7 +175,8 @@ def runup_convergence(conv, stem, courant=None):
                         color=color, lw=1, label=f"Richardson, p = {p:.2f}"
                         + (" (formal, fallback)" if fallback else ""))
             ax.errorbar([0.0], [f1], yerr=[[u], [u]], fmt="none", ecolor="k", capsize=4,
-                        label=f"GCI band, {float(c.gci_fine):.1%} (Fs = {float(c.safety_factor):g})")
+                        label=f"GCI band, {float(c.gci_fine):.1%} "
+                              f"(Fs = {float(c.safety_factor):g})")
             ax.plot([0.0], [f_ext], "*", color="k", ms=9,
                     label=(f"extrapolated {f_ext:.3f}" if extrapolated
                            else f"not extrapolated: finest {f_ext:.3f}"))

@@ -25,12 +25,12 @@ dominant rows) but not symmetric, because the dummy mapping adds wall columns to
 only. It is solved by BiCGSTAB written in Numba, preconditioned by one V-cycle of classical
 (Ruge-Stueben) algebraic multigrid: :mod:`isph.amg` builds pyamg's hierarchy (coarse grids,
 interpolation) bit for bit with the threads in use, and the cycle runs here, with two
-damped-Jacobi sweeps on each level and a dense inverse on the coarsest. Jacobi keeps every stage a parallel gather. From TEAM_ROWS rows on, the threads
-solve as a team in one parallel region, meeting at barriers, with the same bits on any number
-of threads: that solve is compiled without fastmath and its dot products are summed in fixed
-blocks. Smaller systems are solved on one thread. The iteration
-count does not grow as dr shrinks (about 3-5 at a relative residual of 1e-6 from dr = 0.02 to
-0.005 m, against 120-300 for Jacobi alone).
+damped-Jacobi sweeps on each level and a dense inverse on the coarsest. Jacobi keeps every
+stage a parallel gather. From TEAM_ROWS rows on, the threads solve as a team in one parallel
+region, meeting at barriers, with the same bits on any number of threads: that solve is
+compiled without fastmath and its dot products are summed in fixed blocks. Smaller systems
+are solved on one thread. The iteration count does not grow as dr shrinks (about 3-5 at a
+relative residual of 1e-6 from dr = 0.02 to 0.005 m, against 120-300 for Jacobi alone).
 
 The hierarchy of an earlier step preconditions the later ones (the system's size is fixed and
 particles move by a small part of dr per step); :class:`PressureSolver` rebuilds it when the

@@ -8,9 +8,11 @@ spacing dr along every face.
 
 Memory: a fixed part for Python, Numba, scipy, pyamg and xarray (and the JIT compile of the
 kernels, which with an empty cache peaks near 600-710 MB: 580 MB measured for a 2000-particle
-run in CI, 707 MB since the AMG setup's kernels of :mod:`isph.amg` compile too), plus ``BYTES_PER_PARTICLE`` for the step's arrays (the neighbour list of some
-20-30 neighbours, the Eq. 17 coefficients, the PPE matrix and its multigrid hierarchy), plus the snapshots (6 float64 arrays per
-snapshot, held twice: in the record and in the Dataset written), plus the per-step records.
+run in CI, 707 MB since the AMG setup's kernels of :mod:`isph.amg` compile too), plus
+``BYTES_PER_PARTICLE`` for the step's arrays (the neighbour list of some 20-30 neighbours, the
+Eq. 17 coefficients, the PPE matrix and its multigrid hierarchy), plus the snapshots (6
+float64 arrays per snapshot, held twice: in the record and in the Dataset written), plus the
+per-step records.
 Calibrated against the peak RSS (``resource.getrusage``) of 1:1-slope runs at a/d = 0.3 on
 one thread: 225-250 MB at 650-25 000 particles, 1.1 kB more per particle; the constants
 below are about twice that, so that the estimate errs on the high side.
@@ -85,7 +87,8 @@ def estimate(scene: Scene) -> Estimate:
     with _no_float_errors():
         n = particle_count(scene)
         step = float(scene.dt_max if scene.dt == "cfl" else scene.dt)
-        n_steps = math.ceil(scene.t_end / step - 1e-9) if math.isfinite(scene.t_end / step) else math.inf
+        n_steps = (math.ceil(scene.t_end / step - 1e-9) if math.isfinite(scene.t_end / step)
+                   else math.inf)
         n_snap = snapshot_count(scene) + 1  # a diverged run adds the state that failed
         memory = (BASE_BYTES + BYTES_PER_PARTICLE * n + 2.0 * n_snap * 6 * 8 * n
                   + BYTES_PER_STEP * n_steps + BYTES_PER_OUTPUT * output_times_count(scene))

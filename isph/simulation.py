@@ -50,7 +50,8 @@ class Record:
     n_free_surface: list = field(default_factory=list)
     n_kept_inside: list = field(default_factory=list)
     snapshot_time: list = field(default_factory=list)
-    snapshots: dict = field(default_factory=lambda: {k: [] for k in ("x", "z", "u", "w", "p", "rho")})
+    snapshots: dict = field(default_factory=lambda: {k: [] for k in ("x", "z", "u", "w", "p",
+                                                                     "rho")})
     status: str = "running"
     status_reason: str = ""
     n_steps: int = 0
@@ -271,7 +272,8 @@ def read_restart(path, scene: Scene) -> dict | None:
         if payload.get("scene") != scene.to_dict():
             what = "another scene"
         elif payload.get("isph_version") != __version__:
-            what = f"another isph version or code ({payload.get('isph_version')}, this is {__version__})"
+            what = (f"another isph version or code ({payload.get('isph_version')}, "
+                    f"this is {__version__})")
         else:
             what = "another isph version or code (isph/*.py changed since)"
         raise RestartError(f"restart file {path} was written for {what}; remove it to run this "
@@ -527,7 +529,8 @@ def _run_to_file(scene, path, rpath, checkpoint, threads, log, progress, resume,
             log.write(f"{prefix}{err}: discarded, running from the start\n")
             rpath.unlink(missing_ok=True)
         if restart is not None:
-            log.write(f"{prefix}resuming from {rpath} at t = {restart['t']:.6g} s, step {restart['n']}\n")
+            log.write(f"{prefix}resuming from {rpath} at t = {restart['t']:.6g} s, "
+                      f"step {restart['n']}\n")
     if progress is None:
         progress = Progress(scene.t_end, stream=log, every=10.0)
     try:

@@ -219,24 +219,34 @@ def gather_runup(paths, cases, config_text="") -> xr.Dataset:
         "status": var(status.astype(str), None, "run status (completed or diverged)"),
         "n_particles": var(np.array([r.attrs["n_particles"] for r in runs], np.int32), "1",
                            "particles in this run"),
-        "paper_n_particles": var(np.array([c.get("paper_n_particles", -1) for c in cases], np.int32),
+        "paper_n_particles": var(np.array([c.get("paper_n_particles", -1) for c in cases],
+                                          np.int32),
                                  "1", "particles in the paper's run (Table 2)"),
         "wall_time_s": var(np.array([r.attrs["wall_time_s"] for r in runs]), "s",
                            "wall-clock time of the run"),
-        "hall_watts_runup_over_d": var(hw, "1", "Hall and Watts (1953) R/d = 3.1 (a/d)^1.15 (Eq. 24)"),
+        "hall_watts_runup_over_d": var(hw, "1",
+                                       "Hall and Watts (1953) R/d = 3.1 (a/d)^1.15 (Eq. 24)"),
         "relative_difference_hall_watts": var(rel_hw, "1",
-                                              "(R/d - Hall-Watts) / Hall-Watts on the 45 degree slope"),
+                                              "(R/d - Hall-Watts) / Hall-Watts on the 45 degree "
+                                              "slope"),
         "paper_fit_runup_over_d": var(theory.paper_runup_fit(s), "1",
-                                      "the paper's fit R/d = 2.95 (a/d)^2 + 1.11 (a/d) + 0.05 (Eq. 25)"),
+                                      "the paper's fit R/d = 2.95 (a/d)^2 + 1.11 (a/d) + 0.05 "
+                                      "(Eq. 25)"),
     }
     power = xr.Variable(("power",), np.array([2, 1, 0], np.int32),
                         {"long_name": "power k of a/d of the coefficient c_k in "
                                       "R/d = c2 (a/d)^2 + c1 (a/d) + c0", "units": "1"})
-    data["fit_coefficient"] = xr.Variable(("power",), coef, {"long_name": "least-squares Eq. 25 fit to the completed cases", "units": "1"})
-    data["fit_standard_error"] = xr.Variable(("power",), se, {"long_name": "standard error of the fit coefficient", "units": "1"})
-    data["paper_coefficient"] = xr.Variable(("power",), np.array(theory.PAPER_EQ25), {"long_name": "coefficient of the paper's Eq. 25", "units": "1"})
+    data["fit_coefficient"] = xr.Variable(
+        ("power",), coef,
+        {"long_name": "least-squares Eq. 25 fit to the completed cases", "units": "1"})
+    data["fit_standard_error"] = xr.Variable(
+        ("power",), se, {"long_name": "standard error of the fit coefficient", "units": "1"})
+    data["paper_coefficient"] = xr.Variable(
+        ("power",), np.array(theory.PAPER_EQ25),
+        {"long_name": "coefficient of the paper's Eq. 25", "units": "1"})
     ds = xr.Dataset(data, coords={"case": case, "power": power},
-                    attrs=_attrs("Solitary-wave run-up on steep slopes: the 21 cases of Table 2", config_text))
+                    attrs=_attrs("Solitary-wave run-up on steep slopes: the 21 cases of Table 2",
+                                 config_text))
     ds.attrs["n_completed"] = int(done.sum())
     ds.attrs["n_diverged"] = int((~done).sum())
     _run_provenance(ds, runs)
@@ -287,13 +297,18 @@ def gather_convergence(paths, spacings, config_text="") -> xr.Dataset:
     dr_attrs = {"long_name": "initial particle spacing", "units": "m"}
     ds = xr.Dataset(
         {
-            "crest_elevation": (("dr", "time"), crest, {"long_name": "crest elevation above still water", "units": "m"}),
+            "crest_elevation": (("dr", "time"), crest,
+                                {"long_name": "crest elevation above still water", "units": "m"}),
             "crest_x": (("dr", "time"), crest_x, {"long_name": "crest position", "units": "m"}),
-            "error_mean": (("dr",), np.asarray(means), {"long_name": "mean over the run of |H - a| / a", "units": "1"}),
-            "error_max": (("dr",), np.asarray(maxes), {"long_name": "max over the run of |H - a| / a", "units": "1"}),
+            "error_mean": (("dr",), np.asarray(means),
+                           {"long_name": "mean over the run of |H - a| / a", "units": "1"}),
+            "error_max": (("dr",), np.asarray(maxes),
+                          {"long_name": "max over the run of |H - a| / a", "units": "1"}),
             "status": (("dr",), status.astype(str), {"long_name": "run status"}),
-            "n_particles": (("dr",), np.array([r.attrs["n_particles"] for r in runs], np.int32), {"long_name": "particles", "units": "1"}),
-            "wall_time_s": (("dr",), np.array([r.attrs["wall_time_s"] for r in runs]), {"long_name": "wall-clock time of the run", "units": "s"}),
+            "n_particles": (("dr",), np.array([r.attrs["n_particles"] for r in runs], np.int32),
+                            {"long_name": "particles", "units": "1"}),
+            "wall_time_s": (("dr",), np.array([r.attrs["wall_time_s"] for r in runs]),
+                            {"long_name": "wall-clock time of the run", "units": "s"}),
         },
         coords={"dr": ("dr", spacings, dr_attrs),
                 "time": ("time", time, runs[0].time.attrs)},
@@ -352,25 +367,42 @@ def gather_timestep(paths, steps, profile_time, config_text="") -> xr.Dataset:
 
     ds = xr.Dataset(
         {
-            "fluid_x": (("dt", "fluid_particle"), x_p, {"long_name": f"fluid particle x at t = {profile_time:g} s", "units": "m"}),
-            "fluid_z": (("dt", "fluid_particle"), z_p, {"long_name": f"fluid particle z at t = {profile_time:g} s (from the bed)", "units": "m"}),
-            "surface_elevation": (("dt", "gauge_x"), surface, {"long_name": "free-surface elevation above still water (fluid fraction 1/2) at profile_time", "units": "m"}),
-            "theory_surface_elevation": (("gauge_x",), theory.surface(gauge_x, profile_time, a, d, x0=x0), {"long_name": "solitary-wave surface of Eq. 21 at profile_time", "units": "m"}),
-            "has_profile": (("dt",), have_profile, {"long_name": "1 when the run reached profile_time with finite positions", "units": "1"}),
-            "crest_elevation": (("dt", "time"), crest, {"long_name": "crest elevation above still water", "units": "m"}),
+            "fluid_x": (("dt", "fluid_particle"), x_p,
+                        {"long_name": f"fluid particle x at t = {profile_time:g} s", "units": "m"}),
+            "fluid_z": (("dt", "fluid_particle"), z_p,
+                        {"long_name": f"fluid particle z at t = {profile_time:g} s (from the bed)",
+                         "units": "m"}),
+            "surface_elevation": (("dt", "gauge_x"), surface,
+                                  {"long_name": "free-surface elevation above still water (fluid "
+                                                "fraction 1/2) at profile_time", "units": "m"}),
+            "theory_surface_elevation": (("gauge_x",),
+                                         theory.surface(gauge_x, profile_time, a, d, x0=x0),
+                                         {"long_name": "solitary-wave surface of Eq. 21 at "
+                                                       "profile_time", "units": "m"}),
+            "has_profile": (("dt",), have_profile,
+                            {"long_name": "1 when the run reached profile_time with finite "
+                                          "positions", "units": "1"}),
+            "crest_elevation": (("dt", "time"), crest,
+                                {"long_name": "crest elevation above still water", "units": "m"}),
             "status": (("dt",), per_run("status").astype(str), {"long_name": "run status"}),
-            "status_reason": (("dt",), per_run("status_reason").astype(str), {"long_name": "why the run stopped"}),
-            "n_steps": (("dt",), per_run("n_steps", np.int32), {"long_name": "time steps taken", "units": "1"}),
-            "n_particles": (("dt",), per_run("n_particles", np.int32), {"long_name": "particles", "units": "1"}),
-            "wall_time_s": (("dt",), per_run("wall_time_s", float), {"long_name": "wall-clock time of the run", "units": "s"}),
+            "status_reason": (("dt",), per_run("status_reason").astype(str),
+                              {"long_name": "why the run stopped"}),
+            "n_steps": (("dt",), per_run("n_steps", np.int32),
+                        {"long_name": "time steps taken", "units": "1"}),
+            "n_particles": (("dt",), per_run("n_particles", np.int32),
+                            {"long_name": "particles", "units": "1"}),
+            "wall_time_s": (("dt",), per_run("wall_time_s", float),
+                            {"long_name": "wall-clock time of the run", "units": "s"}),
         },
         coords={"dt": ("dt", steps, {"long_name": "fixed time step", "units": "s"}),
-                "gauge_x": ("gauge_x", gauge_x, {"long_name": "gauge position along the flume", "units": "m"}),
+                "gauge_x": ("gauge_x", gauge_x,
+                            {"long_name": "gauge position along the flume", "units": "m"}),
                 "time": ("time", time, runs[0].time.attrs)},
         attrs=_attrs("Solitary-wave propagation: the time-step runs (Fig. 1)", config_text),
     )
     ds.attrs.update({"amplitude_m": a, "depth_m": d, "dr_m": float(first["scene_dr"]),
-                     "profile_time_s": float(profile_time), "flume_toe_x_m": float(first["flume_toe_x"]),
+                     "profile_time_s": float(profile_time),
+                     "flume_toe_x_m": float(first["flume_toe_x"]),
                      "flume_initial_crest_x_m": x0})
     _run_provenance(ds, runs)
     return ds
@@ -407,7 +439,8 @@ def report_tables(runup: xr.Dataset, convergence: xr.Dataset, timestep: xr.Datas
         "steps": timestep.n_steps.values, "why it stopped": timestep.status_reason.values,
         "wall time [s]": timestep.wall_time_s.values}).round(4)
     rows = []
-    for name, ds in (("runup.nc", runup), ("convergence.nc", convergence), ("timestep.nc", timestep)):
+    for name, ds in (("runup.nc", runup), ("convergence.nc", convergence),
+                     ("timestep.nc", timestep)):
         rows.append({"file": name, "title": ds.attrs.get("title", ""),
                      "gathered by isph": ds.attrs.get("isph_version", ""),
                      "gathered at commit": ds.attrs.get("git_commit", ""),

@@ -65,7 +65,8 @@ def velocity_steady(eta, a, d, g=G):
 # p = rho g (d - z) + rho (c u - (u^2 + w^2) / 2), expanded to third order.
 
 def _grimshaw_phase(x, a, d, x0):
-    """S = sech^2(kappa (x - x0)) (written without overflow far out) and q = tanh(kappa (x - x0))."""
+    """S = sech^2(kappa (x - x0)) (written without overflow far out) and
+    q = tanh(kappa (x - x0))."""
     xi = grimshaw_shape(a, d) * (np.asarray(x, float) - x0)
     t = np.exp(-2.0 * np.abs(xi))
     return 4.0 * t / (1.0 + t) ** 2, np.tanh(xi)

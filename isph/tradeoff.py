@@ -94,7 +94,8 @@ def setting_slug(setting: dict) -> str:
             if axis == "scheme":
                 parts.append(f"scheme-{v}")
             else:
-                parts.append({"dt": "dt{:g}", "cfl": "cfl{:g}", "ppe_rtol": "rtol{:g}"}[axis].format(v))
+                parts.append({"dt": "dt{:g}", "cfl": "cfl{:g}",
+                              "ppe_rtol": "rtol{:g}"}[axis].format(v))
     return "-".join(parts) or "base"
 
 
@@ -477,7 +478,8 @@ def gather_tradeoff(entries, paths=None, reference=None, config_text="") -> xr.D
     ref_r = np.array([ref[e.test][0] if e.test else math.nan for e in entries])
     ref_rp = np.array([ref[e.test][1] if e.test else math.nan for e in entries])
     rel = np.array([relative_error(row["max_runup"], rr) for row, rr in zip(rows, ref_r)])
-    rel_p = np.array([relative_error(row["max_runup_particle"], rr) for row, rr in zip(rows, ref_rp)])
+    rel_p = np.array([relative_error(row["max_runup_particle"], rr)
+                      for row, rr in zip(rows, ref_rp)])
 
     def var(data, units, long_name, **kw):
         return cf_variable(("run",), data, units, long_name, **kw)
@@ -486,18 +488,22 @@ def gather_tradeoff(entries, paths=None, reference=None, config_text="") -> xr.D
         return np.array([str(v) for v in values], dtype=str)
 
     data = {
-        "name": var(strings(e.name for e in entries), None, "name of the entry (case, spacing, setting)"),
-        "case": var(strings(e.case for e in entries), None, "case: propagation (flat flume) or Table 2 test"),
+        "name": var(strings(e.name for e in entries), None,
+                    "name of the entry (case, spacing, setting)"),
+        "case": var(strings(e.case for e in entries), None,
+                    "case: propagation (flat flume) or Table 2 test"),
         "test": var(np.array([e.test for e in entries], np.int32), "1",
                     "Table 2 test number (0: the propagation case of Section 5.1)"),
         "setting_kind": var(strings(e.kind for e in entries), None,
-                            "what differs from the base setting: base, dt, cfl, ppe_rtol, scheme or combined"),
+                            "what differs from the base setting: base, dt, cfl, ppe_rtol, "
+                            "scheme or combined"),
         "setting": var(strings(e.label for e in entries), None, "the setting, against the base"),
         "scheme": var(strings(e.setting.get("scheme", "default") for e in entries), None,
                       "scheme overlay of config tradeoff.schemes (default: scene_defaults alone)"),
         "dr": var(np.array([e.dr for e in entries]), "m", "initial particle spacing"),
         "dt": var(dt_fixed, "s", "fixed time step (NaN for the Courant rule)"),
-        "cfl": var(cfl, "1", "Courant number C of Eq. 20, dt = C dr / u_max (NaN for a fixed step)"),
+        "cfl": var(cfl, "1",
+                   "Courant number C of Eq. 20, dt = C dr / u_max (NaN for a fixed step)"),
         "dt_max": var(dt_max, "s", "largest step under the Courant rule (NaN for a fixed step)"),
         "dt_mean": var(col("dt_mean"), "s", "mean time step taken"),
         "ppe_rtol": var(np.array([float(attr(r, "scene_ppe_rtol")) for r in runs]), "1",
@@ -509,9 +515,11 @@ def gather_tradeoff(entries, paths=None, reference=None, config_text="") -> xr.D
                          "structure at the end of the flume (none: flat flume with an end wall)"),
         "crest_error_mean": var(col("crest_error_mean"), "1",
                                 "mean of |H - a| / a over the crest window"),
-        "crest_error_max": var(col("crest_error_max"), "1", "max of |H - a| / a over the crest window"),
+        "crest_error_max": var(col("crest_error_max"), "1",
+                               "max of |H - a| / a over the crest window"),
         "crest_x_error_mean": var(col("crest_x_error_mean"), "m",
-                                  "mean of |crest_x - (x0 + c t)| over the crest window, c = sqrt(g (d + a))"),
+                                  "mean of |crest_x - (x0 + c t)| over the crest window, "
+                                  "c = sqrt(g (d + a))"),
         "crest_x_error_max": var(col("crest_x_error_max"), "m",
                                  "max of |crest_x - (x0 + c t)| over the crest window"),
         "crest_x_error_mean_over_dr": var(col("crest_x_error_mean_over_dr"), "1",
@@ -522,12 +530,15 @@ def gather_tradeoff(entries, paths=None, reference=None, config_text="") -> xr.D
                                 "end of the crest window (whole run on the flat flume; with a "
                                 "structure, until the crest has covered half the way to the toe)"),
         "volume_change_max": var(col("volume_change_max"), "1",
-                                 "max over the run of |V(t) / V(0) - 1| of the fluid volume (NaN: not recorded)"),
-        "max_runup": var(col("max_runup"), "m", "maximum run-up above still water (NaN: no structure)"),
+                                 "max over the run of |V(t) / V(0) - 1| of the fluid volume "
+                                 "(NaN: not recorded)"),
+        "max_runup": var(col("max_runup"), "m",
+                         "maximum run-up above still water (NaN: no structure)"),
         "max_runup_particle": var(col("max_runup_particle"), "m",
                                   "maximum highest-particle run-up above still water"),
         "runup_reference": var(ref_r, "m", "reference maximum run-up of the test"),
-        "runup_particle_reference": var(ref_rp, "m", "reference highest-particle run-up of the test"),
+        "runup_particle_reference": var(ref_rp, "m",
+                                        "reference highest-particle run-up of the test"),
         "runup_relative_error": var(rel, "1", "(max_runup - runup_reference) / runup_reference"),
         "runup_particle_relative_error": var(rel_p, "1",
                                              "(max_runup_particle - reference) / reference"),
@@ -537,7 +548,8 @@ def gather_tradeoff(entries, paths=None, reference=None, config_text="") -> xr.D
         "particle_steps": var(col("particle_steps"), "1", "particles times steps taken"),
         "ppe_iterations_mean": var(col("ppe_iterations_mean"), "1",
                                    "mean iterations of the PPE solve per step"),
-        "status": var(col("status", object).astype(str), None, "run status (completed or diverged)"),
+        "status": var(col("status", object).astype(str), None,
+                      "run status (completed or diverged)"),
         "status_reason": var(col("status_reason", object).astype(str), None, "why the run stopped"),
         "shared": var(np.array([0 if e.own else 1 for e in entries], np.int8), "1",
                       "1 when the run's file is made by another study's rule"),
@@ -623,7 +635,8 @@ def budget_table(ds: xr.Dataset, budgets: dict, config: dict, crest_target=0.05,
         setting = budget_setting(overlay, config)
         hit = {c: None for c in cases}
         for k in range(ds.sizes["run"]):
-            if ds.case.values[k] in hit and hit[ds.case.values[k]] is None and _matches(ds, k, setting):
+            if (ds.case.values[k] in hit and hit[ds.case.values[k]] is None
+                    and _matches(ds, k, setting)):
                 hit[ds.case.values[k]] = k
         dt = f"C = {setting['cfl']:g}" if "cfl" in setting else f"{setting['dt']:g} s"
         row = [name, f"{setting['dr']:g}", dt, f"{setting['ppe_rtol']:g}"]
@@ -639,7 +652,8 @@ def budget_table(ds: xr.Dataset, budgets: dict, config: dict, crest_target=0.05,
             k = hit[c]
             row.append("not measured" if k is None else
                        f"{100 * ds.runup_relative_error.values[k]:+.1f} %"
-                       + ("" if ds.status.values[k] == "completed" else f" ({ds.status.values[k]})"))
+                       + ("" if ds.status.values[k] == "completed"
+                          else f" ({ds.status.values[k]})"))
         row.append(", ".join("n/a" if hit[c] is None else f"{ds.wall_time_s.values[hit[c]]:.0f}"
                              for c in cases))
         lines.append("| " + " | ".join(row) + " |")
@@ -650,10 +664,12 @@ def budget_table(ds: xr.Dataset, budgets: dict, config: dict, crest_target=0.05,
     for c in cases:
         m = (ds.case.values == c) & (ds.status.values == "completed")
         target = crest_target if c == PROPAGATION else runup_target
-        reach.append((target, cost_to_reach(ds.wall_time_s.values[m], ds.headline_error.values[m], target)))
+        reach.append((target, cost_to_reach(ds.wall_time_s.values[m],
+                                            ds.headline_error.values[m], target)))
     lines.append("| " + f"{100 * crest_target:g} % crest error (propagation), "
                  f"{100 * runup_target:g} % run-up error (run-up cases) | "
-                 + " | ".join("not reached" if not np.isfinite(s) else f"{s:.0f} s" for _, s in reach)
+                 + " | ".join("not reached" if not np.isfinite(s) else f"{s:.0f} s"
+                              for _, s in reach)
                  + " |")
     return "\n".join(lines) + "\n"
 
