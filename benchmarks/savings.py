@@ -20,11 +20,14 @@ Prints particles, steps, particle-steps, wall time and both run-ups with their c
 from __future__ import annotations
 
 import argparse
+import sys
+from datetime import datetime, timezone
 from pathlib import Path
 
 import yaml
 
 from isph import run_scene
+from isph.provenance import git_commit
 from isph.study import runup_scene, without_table2_savings
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -47,7 +50,10 @@ def main():
     args = ap.parse_args()
     cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
     cases = {c["test"]: c for c in cfg["runup"]["cases"]}
-    lines = ["| test | variant | particles | steps | particle-steps | wall [s] | R [m] | change | "
+    lines = [f"# python benchmarks/savings.py {' '.join(sys.argv[1:])}, isph at "
+             f"{git_commit()[:12]}, {datetime.now(timezone.utc).isoformat(timespec='minutes')}, "
+             "one thread a run (wall times of one sitting; particle-steps are exact)", "",
+             "| test | variant | particles | steps | particle-steps | wall [s] | R [m] | change | "
              "R top particle [m] | change |", "|" + " --- |" * 10]
     print("\n".join(lines), flush=True)
     for test in args.tests:
