@@ -1,14 +1,15 @@
 # The study of Memarzadeh & Hejazi (2012): the science as literal tables. Runtime settings
 # (cores, memory) live in profiles/default/. Validated by workflow/schemas/config.schema.yaml.
 
-# Scene keys shared by every run (see `python -m isph keys`); empty = the paper's scheme.
+# Scene keys shared by every run (see `python -m isph keys`); empty = the library's defaults
+# (the filtered scheme; `scheme: paper` gives the paper's).
 scene_defaults:
   output_interval: 0.01
 
 # Run-up on steep slopes, Table 2 of the paper, all at dr = 0.02 m and dt = 0.001 s.
 # t_end: auto = until the wave has run up and back down (isph.scenes.runup_end_time); with
 # stop: receded a run ends earlier, once both run-up measures have fallen below half their peak
-# (the same maximum run-up, 6 % fewer steps; benchmarks/savings.py), and with
+# (the same maximum run-up, 2-15 % fewer steps; benchmarks/savings.py), and with
 # receded_fraction: 0.8 once both are below 0.8 of their peaks: 10 % less run-up time, every
 # maximum the same (a stop cannot move a maximum reached before it). In 69 series (these 21 and
 # 48 ensemble members) the two measures never both fell below 0.906 of their peaks before
@@ -25,17 +26,19 @@ scene_defaults:
 # benchmarks/experiments/paddle_tail.txt). So the study keeps the wall (README, "What each
 # saving does").
 # ppe_rtol: each step's pressure solve stops at this relative residual (scene key ppe.rtol)
-# instead of the library's 1e-10: a fifth fewer PPE iterations; ensembles with the same starts
-# at both tolerances move the run-ups by 0.0-0.1 % on d = 0.2 m and -2.1 % to +1.9 % on 0.4 m,
-# none beyond 1.8 paired standard errors; 1e-6 and 1e-4 do not hold that
-# (benchmarks/variant_ensembles.py; README, "What each saving does"). Other studies keep 1e-10.
+# instead of the library's 1e-10: about half the PPE iterations (2.9-4.1 a step against
+# 5.9-6.9), and test 3 takes 0.85 of its time at 1e-8. Ensembles with the same starts at 1e-10
+# and 1e-6 (ten cases, d = 0.2 and 0.4 m, 6-8 members) stay twins: the largest paired change
+# is 0.06 % (benchmarks/variant_ensembles_rtol1e-6_d0.{2,4}_filtered.txt; README, "What each
+# saving does"). From 21d813f to db8376a the study ran at 1e-8, judged by the paper's
+# scheme's ensembles, which parted at 1e-6. Other studies keep 1e-10.
 runup:
   dr: 0.02
   dt: 0.001
   t_end: auto
   stop: receded
   receded_fraction: 0.8
-  ppe_rtol: 1.0e-8
+  ppe_rtol: 1.0e-6
   cases:
     # test, a [m], d [m], slope (vertical:horizontal), particles in the paper's run
     - {test: 1,  a: 0.04, d: 0.4, slope: "1:1",      paper_n_particles: 4619}
