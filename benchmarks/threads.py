@@ -221,9 +221,10 @@ def main():
                           flush=True)
     from isph.provenance import git_commit
 
-    lines = [f"# threads, {datetime.now(timezone.utc).isoformat(timespec='minutes')}, git {git_commit()[:12]}, "
-             f"{os.cpu_count()} cores, command: python benchmarks/threads.py {' '.join(sys.argv[1:])}; "
-             "the propagation case of config.yaml (the default scheme)", "",
+    when = datetime.now(timezone.utc).isoformat(timespec="minutes")
+    lines = [f"# threads, {when}, git {git_commit()[:12]}, {os.cpu_count()} cores, command: "
+             f"python benchmarks/threads.py {' '.join(sys.argv[1:])}; the propagation case of "
+             "config.yaml (the default scheme)", "",
              "| waiting | run | wall, median [s] | min | max |", "| --- | --- | --- | --- | --- |"]
     summary = []
     for spin in args.spin:
