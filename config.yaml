@@ -26,19 +26,20 @@ scene_defaults:
 # benchmarks/experiments/paddle_tail.txt). So the study keeps the wall (README, "What each
 # saving does").
 # ppe_rtol: each step's pressure solve stops at this relative residual (scene key ppe.rtol)
-# instead of the library's 1e-10: about half the PPE iterations (2.9-4.1 a step against
-# 5.9-6.9), and test 3 takes 0.85 of its time at 1e-8. Ensembles with the same starts at 1e-10
-# and 1e-6 (ten cases, d = 0.2 and 0.4 m, 6-8 members) stay twins: the largest paired change
-# is 0.06 % (benchmarks/variant_ensembles_rtol1e-6_d0.{2,4}_filtered.txt; README, "What each
-# saving does"). From 21d813f to db8376a the study ran at 1e-8, judged by the paper's
-# scheme's ensembles, which parted at 1e-6. Other studies keep 1e-10.
+# instead of the library's 1e-10: a third of the PPE iterations (1.6-2.6 a step against
+# 5.9-6.9); test 3 takes 0.83 of its time at 1e-6, which took 0.85 of its time at 1e-8.
+# Ensembles with the same starts at 1e-10 and 1e-4 (ten cases, d = 0.2 and 0.4 m, 6-8
+# members) stay twins: the largest paired change is 0.03 %
+# (benchmarks/variant_ensembles_rtol1e-4_d0.{2,4}_filtered.txt; README, "What each saving
+# does"). From 21d813f to db8376a the study ran at 1e-8, judged by the paper's scheme's
+# ensembles, which parted at 1e-6; from 2e04576 to 2fdfdb3 at 1e-6. Other studies keep 1e-10.
 runup:
   dr: 0.02
   dt: 0.001
   t_end: auto
   stop: receded
   receded_fraction: 0.8
-  ppe_rtol: 1.0e-6
+  ppe_rtol: 1.0e-4
   cases:
     # test, a [m], d [m], slope (vertical:horizontal), particles in the paper's run
     - {test: 1,  a: 0.04, d: 0.4, slope: "1:1",      paper_n_particles: 4619}
