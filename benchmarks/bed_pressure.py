@@ -18,7 +18,11 @@ The deficit 1 - bed is printed with the observed order between neighbouring spac
 log2(deficit(2 dr) / deficit(dr)).
 
     python benchmarks/bed_pressure.py [--dr 0.04 0.02 0.01 0.005] [--t-end 2] [--jobs 2]
-                                      [--scheme filtered|paper] [--table FILE]
+                                      [--scheme filtered|paper] [--key KEY=VALUE ...]
+                                      [--table FILE]
+
+``--key`` adds scene keys (values read as YAML), e.g. ``--key gradient_moment=lattice
+surface_pressure=edge`` (benchmarks/bed_pressure_options.txt).
 
 The table is printed and written to FILE (default benchmarks/bed_pressure.txt) with the date,
 the git commit and the command.
@@ -34,6 +38,7 @@ from datetime import datetime, timezone
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 from still_rows import face_pressure, row_pressures
 
@@ -41,7 +46,7 @@ ROOT = Path(__file__).resolve().parents[1]
 DEPTH, RHO, G = 0.2, 1000.0, 9.81
 
 
-def measure(dr: float, t_end: float, scheme: str | None) -> dict:
+def measure(dr: float, t_end: float, scheme: str | None, keys: dict | None = None) -> dict:
     """One still-water run at spacing ``dr``; the measures of the module docstring."""
     from isph import scene_from_dict
     from isph._jit import set_threads
@@ -53,6 +58,7 @@ def measure(dr: float, t_end: float, scheme: str | None) -> dict:
            "t_end": t_end, "dt": 0.05 * dr}
     if scheme:
         raw["scheme"] = scheme
+    raw.update(keys or {})
     rec, st, fl = simulate(scene_from_dict(raw))
     inner = (st.x > 3 * dr) & (st.x < fl.x_toe - 3 * dr)
     fluid = (st.kind == FLUID) & inner
@@ -75,19 +81,24 @@ def main():
     ap.add_argument("--t-end", type=float, default=2.0)
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--scheme", default=None, help="the scene key scheme (default: the library's)")
+    ap.add_argument("--key", nargs="*", default=[], metavar="KEY=VALUE",
+                    help="more scene keys, values read as YAML")
     ap.add_argument("--table", default=str(ROOT / "benchmarks" / "bed_pressure.txt"))
     args = ap.parse_args()
+    keys = {k: yaml.safe_load(v) for k, v in (a.split("=", 1) for a in args.key)}
     sys.path.insert(0, str(ROOT))
     from isph.provenance import git_commit
 
     with ProcessPoolExecutor(args.jobs) as pool:
         res = list(pool.map(measure, args.dr, [args.t_end] * len(args.dr),
-                            [args.scheme] * len(args.dr)))
+                            [args.scheme] * len(args.dr), [keys] * len(args.dr)))
     lines = [f"# bed pressure of still water, {datetime.now(timezone.utc):%Y-%m-%dT%H:%M}+00:00, "
              f"git {git_commit()[:12]}, command: python benchmarks/bed_pressure.py "
              + " ".join(shlex.quote(a) for a in sys.argv[1:]), "",
              f"Flat flume, d = {DEPTH} m, 2 m, still water for {args.t_end:g} s, dt = 0.05 dr s/m, "
-             f"scheme: {args.scheme or 'the library default'}.", "",
+             f"scheme: {args.scheme or 'the library default'}"
+             + (f", with {', '.join(f'{k}: {v}' for k, v in keys.items())}" if keys else "")
+             + ".", "",
              "| dr [m] | d / dr | status | bed (wall particles) | 1 - bed | observed order | face "
              "(water) | interior slope / rho g | P = 0 at [dr below d] | line at z = 0 |",
              "| ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]

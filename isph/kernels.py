@@ -52,3 +52,17 @@ def grad_w(dx, dz, h):
         return 0.0, 0.0
     f = kernel_dwdr(r, h) / r
     return f * dx, f * dz
+
+
+def lattice_moment(h_over_dr):
+    """-sum_j V_j x_ij dW/dx_i [-] over a full square lattice of spacing dr around particle i,
+    V_j = dr^2: the share of a linear field's gradient that an SPH gradient sum such as Eq. 16
+    returns on a full support (1 for the continuous kernel; 0.9908 at h = 1.2 dr, 1.0010 at
+    1.25 dr). It depends on h / dr only, so it is summed with dr = 1."""
+    reach = int(SUPPORT * h_over_dr) + 1
+    moment = 0.0
+    for a in range(-reach, reach + 1):
+        for b in range(-reach, reach + 1):
+            gx, _ = grad_w(float(a), float(b), h_over_dr)
+            moment -= a * gx
+    return moment

@@ -74,14 +74,18 @@ def viscous_acceleration(x, z, u, w, rho, kind, start, index, mass, mu, h, eta):
 
 
 @parallel
-def pressure_gradient(x, z, p, rho, kind, parent, free_surface, start, index, mass, h):
+def pressure_gradient(x, z, p, rho, kind, parent, free_surface, start, index, mass, h,
+                      scale=1.0):
     """Symmetric pressure gradient (1/rho_i) grad P_i of Eq. 16 [m/s^2] for FLUID particles:
 
-        sum_j m_j (P_j / rho_j^2 + P_i / rho_i^2) grad_i W_ij
+        scale sum_j m_j (P_j / rho_j^2 + P_i / rho_i^2) grad_i W_ij
 
     A dummy particle carries the pressure of its wall particle ``parent[j]`` (Section 3.2).
     Free-surface particles take twice the sum (Section 3.1), which makes up for their missing
-    neighbours. Walls and dummies get zero.
+    neighbours, and the others ``scale`` times it: 1 is the paper's Eq. 16, and 1 over
+    :func:`isph.kernels.lattice_moment` (the ``gradient_moment: lattice`` option) makes it exact
+    for a linear field on a full lattice support. The factor is one constant, so the pair forces
+    between particles below the surface stay equal and opposite. Walls and dummies get zero.
     """
     n = x.shape[0]
     gxo = np.zeros(n)
@@ -101,6 +105,9 @@ def pressure_gradient(x, z, p, rho, kind, parent, free_surface, start, index, ma
         if free_surface[i]:
             sx *= 2.0
             sz *= 2.0
+        else:
+            sx *= scale
+            sz *= scale
         gxo[i] = sx
         gzo[i] = sz
     return gxo, gzo

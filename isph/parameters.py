@@ -6,6 +6,7 @@ of the documentation printed by ``python -m isph keys`` and copied into the READ
 """
 from __future__ import annotations
 
+import difflib
 import math
 import reprlib
 from dataclasses import asdict, dataclass, field
@@ -22,6 +23,8 @@ PPE_SOLVERS = ("amg", "jacobi", "direct")
 SURFACE_GRADIENTS = ("doubled", "corrected")
 WATERLINE_WALLS = ("ppe", "extrapolated")
 SOLID_LAYOUTS = ("lines", "lattice")
+GRADIENT_MOMENTS = ("none", "lattice")
+SURFACE_PRESSURES = ("particles", "edge")
 STOPS = ("t_end", "receded")
 
 # The scheme presets: the defaults of the scheme options, by scene key `scheme`. "paper" is
@@ -34,10 +37,11 @@ STOPS = ("t_end", "receded")
 SCHEMES = {
     "filtered": {"free_surface_gradient": "corrected", "density_relaxation": 0.0,
                  "density_relaxation_time": 0.01, "waterline_walls": "extrapolated",
-                 "solid_layout": "lattice", "velocity_filter": 0.1},
+                 "solid_layout": "lattice", "velocity_filter": 0.1, "gradient_moment": "none",
+                 "surface_pressure": "particles"},
     "paper": {"free_surface_gradient": "doubled", "density_relaxation": 0.0,
               "density_relaxation_time": 0.0, "waterline_walls": "ppe", "solid_layout": "lines",
-              "velocity_filter": 0.0},
+              "velocity_filter": 0.0, "gradient_moment": "none", "surface_pressure": "particles"},
 }
 DEFAULT_SCHEME = "filtered"
 
@@ -109,7 +113,7 @@ KEYS = {
     "density": ("kg/m3", "0 < density <= 1e5", 1000.0, "reference density rho0"),
     "gravity": ("m/s2", "0 < gravity <= 100", 9.81, "gravitational acceleration g"),
     "scheme": ("-", " | ".join(SCHEMES), DEFAULT_SCHEME,
-               "the defaults of the six keys below: filtered (this project's scheme: "
+               "the defaults of the eight keys below: filtered (this project's scheme: "
                f"{_preset_text('filtered')}; README, \"The scheme\") or paper (Memarzadeh & "
                f"Hejazi 2012: {_preset_text('paper')}); a key given itself overrides its preset"),
     "free_surface_gradient": ("-", "doubled | corrected",
@@ -139,6 +143,18 @@ KEYS = {
                         SCHEMES[DEFAULT_SCHEME]["velocity_filter"],
                         "eps of a particle-scale velocity filter that leaves linear velocity "
                         "fields alone (not the paper's; see README); 0: none (the paper's)"),
+    "gradient_moment": ("-", " | ".join(GRADIENT_MOMENTS),
+                        SCHEMES[DEFAULT_SCHEME]["gradient_moment"],
+                        "Eq. 16 below the free surface: as written (none, the paper's) or divided "
+                        "by the kernel's lattice moment, 0.9908 at h = 1.2 dr, so that it gives a "
+                        "linear pressure field's gradient exactly on a full lattice support "
+                        "(lattice, not the paper's)"),
+    "surface_pressure": ("-", " | ".join(SURFACE_PRESSURES),
+                         SCHEMES[DEFAULT_SCHEME]["surface_pressure"],
+                         "where the pressure written is zero: at the surface particles' centres, "
+                         "where Eq. 19's Dirichlet condition holds it (particles, the paper's), or "
+                         "at the water's edge half a spacing above them (edge, not the paper's: "
+                         "the water's pressures gain rho0 g dr/2; the motion is the same)"),
     "perturbation.amplitude": ("-", "0 <= amplitude <= 0.1", 0.0,
                                "initial fluid positions moved by independent uniform noise of "
                                "+-amplitude dr in x and z (a member of an ensemble, not the "
@@ -190,6 +206,8 @@ class Scene:
     waterline_walls: str = SCHEMES[DEFAULT_SCHEME]["waterline_walls"]
     velocity_filter: float = SCHEMES[DEFAULT_SCHEME]["velocity_filter"]
     solid_layout: str = SCHEMES[DEFAULT_SCHEME]["solid_layout"]
+    gradient_moment: str = SCHEMES[DEFAULT_SCHEME]["gradient_moment"]
+    surface_pressure: str = SCHEMES[DEFAULT_SCHEME]["surface_pressure"]
     perturbation: float = 0.0
     perturbation_seed: int = 0
     ppe_solver: str = "amg"
@@ -209,7 +227,8 @@ class Scene:
                                  "h_over_dr", "viscosity", "density", "gravity",
                                  "free_surface_gradient", "density_relaxation",
                                  "density_relaxation_time", "waterline_walls", "solid_layout",
-                                 "velocity_filter", "name")}
+                                 "velocity_filter", "gradient_moment", "surface_pressure",
+                                 "name")}
         out["snapshots"] = list(d["snapshots"])
         out["snapshot_interval"] = d["snapshot_interval"]
         out["stop"] = d["stop"]
@@ -306,8 +325,10 @@ def scene_from_dict(raw: dict) -> Scene:
     top_keys = {k.split(".")[0] for k in KEYS}
     unknown = sorted(set(raw) - top_keys, key=str)
     if unknown:
+        close = difflib.get_close_matches(str(unknown[0]), sorted(top_keys), n=1)
+        hint = f" (did you mean '{close[0]}'?)" if close else ""
         _fail(unknown[0], raw[unknown[0]],
-              "unknown key; allowed keys are " + ", ".join(sorted(top_keys)))
+              f"unknown key{hint}; `isph keys` lists the allowed keys with their ranges")
     for key, (_u, allowed, default, _d) in KEYS.items():
         if default is REQUIRED and key not in raw:
             raise SceneError(f"scene key '{key}' is missing: it is required ({allowed})")
@@ -413,6 +434,12 @@ def scene_from_dict(raw: dict) -> Scene:
                                   KEYS["velocity_filter"][1], lo=0, hi=1)
     solid_layout = _choice("solid_layout", raw.get("solid_layout", preset["solid_layout"]),
                            SOLID_LAYOUTS)
+    gradient_moment = _choice("gradient_moment",
+                              raw.get("gradient_moment", preset["gradient_moment"]),
+                              GRADIENT_MOMENTS)
+    surface_pressure = _choice("surface_pressure",
+                               raw.get("surface_pressure", preset["surface_pressure"]),
+                               SURFACE_PRESSURES)
     noise = _section(raw, "perturbation", ("amplitude", "seed"))
     perturbation = _number("perturbation.amplitude", noise.get("amplitude", 0.0),
                            KEYS["perturbation.amplitude"][1], lo=0, hi=0.1)
@@ -439,8 +466,8 @@ def scene_from_dict(raw: dict) -> Scene:
                  free_surface_gradient=surface_gradient, density_relaxation=relaxation,
                  density_relaxation_time=relaxation_time, waterline_walls=waterline_walls,
                  velocity_filter=velocity_filter_eps,
-                 solid_layout=solid_layout,
-                 perturbation=perturbation,
+                 solid_layout=solid_layout, gradient_moment=gradient_moment,
+                 surface_pressure=surface_pressure, perturbation=perturbation,
                  perturbation_seed=seed, ppe_solver=solver,
                  ppe_rtol=rtol, ppe_max_iter=max_iter, name=name)
 

@@ -23,6 +23,7 @@ import numpy as np
 from . import __version__, diagnostics, theory
 from ._jit import default_threads, set_threads
 from .io import build_dataset
+from .kernels import lattice_moment
 from .operators import FLUID, density_summation
 from .neighbours import neighbour_list
 from .kernels import SUPPORT
@@ -70,6 +71,10 @@ def constants_for(scene: Scene, mass: float) -> Constants:
                      density_relaxation_time=scene.density_relaxation_time,
                      extrapolated_waterline_walls=scene.waterline_walls == "extrapolated",
                      velocity_filter=scene.velocity_filter,
+                     gradient_scale=(1.0 / lattice_moment(scene.h_over_dr)
+                                     if scene.gradient_moment == "lattice" else 1.0),
+                     surface_head=(0.5 * scene.density * scene.gravity * scene.dr
+                                   if scene.surface_pressure == "edge" else 0.0),
                      dr=scene.dr)
 
 

@@ -28,6 +28,18 @@ neighbours' kernel average with its local linear part taken out
 (:func:`isph.operators.velocity_filter`), before the positions are moved: a damping of
 particle-scale modes that leaves linear velocity fields alone.
 
+Two more act on the pressure (README, "The bed pressure"):
+
+- ``gradient_moment = "lattice"``: Eq. 16 below the surface is divided by the kernel's lattice
+  moment (:func:`isph.kernels.lattice_moment`, 0.9908 at h = 1.2 dr), so that hydrostatic
+  water needs the slope rho g and not 1 % more;
+- ``surface_pressure = "edge"``: the pressure written is zero at the water's edge, half a
+  spacing above the surface particles' centres, where the PPE holds P = 0. Every row of the
+  PPE is a difference form (Eq. 17, the mirrored dummies, the extrapolated waterline walls),
+  so holding the surface particles at rho0 g dr/2 instead shifts its solution by that much,
+  and a uniform pressure exerts no force: the step solves and moves the water as before and
+  adds rho0 g dr/2 to the water's pressures after it (``Constants.surface_head``).
+
 A scene with ``wave.paddle`` has a piston paddle as its left end wall (``work.paddle``, an
 :class:`isph.scenes.Paddle`): its wall and dummy particles move in the prediction at the
 paddle's mid-step velocity and carry that velocity, so that the viscous term sees a moving
@@ -72,7 +84,33 @@ class Constants:
     density_relaxation_time: float = 0.0  # tau [s] of relaxation_fraction (0: alpha as given)
     extrapolated_waterline_walls: bool = False
     velocity_filter: float = 0.0  # eps of operators.velocity_filter (0: none, the paper's)
+    gradient_scale: float = 1.0   # Eq. 16's factor below the surface (1: the paper's; 1 / the
+    #                               lattice moment with gradient_moment: lattice)
+    surface_head: float = 0.0     # [Pa] added to the water's pressures as written (0: the
+    #                               paper's datum; rho0 g dr/2 with surface_pressure: edge)
     dr: float | None = None   # initial particle spacing [m] (sizes the neighbour search)
+
+
+def in_water(kind, parent, free_surface):
+    """True for the particles whose pressure belongs to the water: every fluid particle, the
+    wet wall particles and their dummies (``free_surface`` as :func:`advance` sets it: a wall
+    particle flagged there is dry, held at P = 0 outside the water)."""
+    return (kind == FLUID) | ~free_surface[parent]
+
+
+def solver_pressure(state: Particles, surface_head: float) -> np.ndarray:
+    """The pressure of ``state`` [Pa] in the PPE's own datum, P = 0 at the surface particles
+    (Eq. 19's Dirichlet condition), for the solve's first guess: ``state.p`` less
+    ``surface_head`` where it belongs to the water. A state no step has made yet (no
+    free-surface flags) carries the hydrostatic start, zero at the water's edge, so it is wet
+    where it is positive."""
+    if surface_head == 0.0:
+        return state.p
+    if state.free_surface is None:
+        wet = (state.kind == FLUID) | (state.p[state.parent] > 0.0)
+    else:
+        wet = in_water(state.kind, state.parent, state.free_surface)
+    return state.p - surface_head * wet
 
 
 def relaxation_fraction(c: Constants, dt: float) -> float:
@@ -277,13 +315,13 @@ def advance(state: Particles, c: Constants, dt: float, flume: Flume,
     if c.extrapolated_waterline_walls:  # wet walls at the waterline: Adami's extrapolation
         extrapolated = (kind == WALL) & ~free_surface & short
     sol = work.ppe.solve(kind, parent, free_surface, start_s, index_s, coeff, rho0, rho_star, dt,
-                         state.p, relaxation=relaxation_fraction(c, dt), rho_ref=c.rho_ref,
-                         clock=clock, extrapolated=extrapolated, x=x_star, z=z_star, h=c.h,
-                         gravity=c.gravity)
+                         solver_pressure(state, c.surface_head),
+                         relaxation=relaxation_fraction(c, dt), rho_ref=c.rho_ref, clock=clock,
+                         extrapolated=extrapolated, x=x_star, z=z_star, h=c.h, gravity=c.gravity)
 
     # 6. Correction, Eqs. 10 and 16 (doubled on the free surface): u^{n+1} = u* + du**.
     gx, gz = pressure_gradient(x_star, z_star, sol.pressure, rho_star_pair, kind, parent,
-                               free_surface, start_s, index_s, c.mass, c.h)
+                               free_surface, start_s, index_s, c.mass, c.h, c.gradient_scale)
     if c.corrected_surface_gradient:
         gx, gz = corrected_pressure_gradient(x_star, z_star, sol.pressure, rho_star_pair, kind,
                                              parent, free_surface, start_s, index_s, c.mass,
@@ -310,6 +348,8 @@ def advance(state: Particles, c: Constants, dt: float, flume: Flume,
     state.u = u_new
     state.w = w_new
     state.p = sol.pressure
+    if c.surface_head > 0.0:  # 8. the datum of the pressure written: the water's edge
+        state.p = sol.pressure + c.surface_head * in_water(kind, parent, free_surface)
     state.rho = rho_star
     state.free_surface = free_surface
     return StepReport(sol.iterations, sol.residual, sol.converged,

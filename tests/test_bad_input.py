@@ -41,7 +41,8 @@ def with_(**changes):
     (with_(snapshots=[-0.1]), ["'snapshots'", "-0.1"]),
     (with_(dt=0.0), ["'dt'", "0 < dt"]),
     (with_(dt="auto"), ["'dt'", "'auto'", "cfl"]),
-    (with_(flume=3.0), ["'flume'", "unknown key"]),
+    (with_(flume=3.0), ["'flume'", "unknown key", "isph keys"]),
+    (with_(surface_presure="edge"), ["'surface_presure'", "did you mean 'surface_pressure'"]),
     (with_(wave={"amplitude": 0.06, "height": 0.1}), ["'wave.height'", "unknown key"]),
     (with_(dr=None), ["'dr'", "missing"]),
     (with_(structure=None), ["'structure'", "missing"]),
@@ -49,6 +50,8 @@ def with_(**changes):
     (with_(ppe={"solver": "cg"}), ["'ppe.solver'", "amg"]),
     (with_(waterline_walls="adami"), ["'waterline_walls'", "'adami'", "ppe, extrapolated"]),
     (with_(solid_layout="grid"), ["'solid_layout'", "'grid'", "lines, lattice"]),
+    (with_(gradient_moment="kernel"), ["'gradient_moment'", "'kernel'", "none, lattice"]),
+    (with_(surface_pressure="surface"), ["'surface_pressure'", "'surface'", "particles, edge"]),
     (with_(scheme="stabilised"), ["'scheme'", "'stabilised'", "filtered, paper"]),
     (with_(scheme="paper", velocity_filter=2.0), ["'velocity_filter'", "2.0"]),
     (with_(velocity_filter=1.5), ["'velocity_filter'", "1.5", "0 <= velocity_filter <= 1"]),
@@ -110,15 +113,18 @@ def test_far_too_large_dt_diverges_with_a_readable_file(tmp_path):
     assert not list(tmp_path.glob("*.part"))
 
 
-def test_scheme_presets_the_six_options_and_a_given_key_overrides_its_preset():
+def test_scheme_presets_the_eight_options_and_a_given_key_overrides_its_preset():
     options = ("free_surface_gradient", "density_relaxation", "density_relaxation_time",
-               "waterline_walls", "solid_layout", "velocity_filter")
+               "waterline_walls", "solid_layout", "velocity_filter", "gradient_moment",
+               "surface_pressure")
     default, paper = scene_from_dict(GOOD), scene_from_dict(with_(scheme="paper"))
     assert [getattr(default, k) for k in options] == ["corrected", 0.0, 0.01, "extrapolated",
-                                                      "lattice", 0.1]
-    assert [getattr(paper, k) for k in options] == ["doubled", 0.0, 0.0, "ppe", "lines", 0.0]
+                                                      "lattice", 0.1, "none", "particles"]
+    assert [getattr(paper, k) for k in options] == ["doubled", 0.0, 0.0, "ppe", "lines", 0.0,
+                                                    "none", "particles"]
     mixed = scene_from_dict(with_(scheme="paper", velocity_filter=0.2))
-    assert [getattr(mixed, k) for k in options] == ["doubled", 0.0, 0.0, "ppe", "lines", 0.2]
+    assert [getattr(mixed, k) for k in options] == ["doubled", 0.0, 0.0, "ppe", "lines", 0.2,
+                                                    "none", "particles"]
     # the relaxation is one option in two forms: the form given replaces the preset's
     per_step = scene_from_dict(with_(density_relaxation=0.2))
     assert (per_step.density_relaxation, per_step.density_relaxation_time) == (0.2, 0.0)
@@ -135,7 +141,7 @@ def test_scheme_presets_the_six_options_and_a_given_key_overrides_its_preset():
         assert scene_from_dict({**d, "scheme": "paper"}) == sc
     explicit = with_(free_surface_gradient="doubled", density_relaxation=0.0,
                      density_relaxation_time=0.0, waterline_walls="ppe", solid_layout="lines",
-                     velocity_filter=0.0)
+                     velocity_filter=0.0, gradient_moment="none", surface_pressure="particles")
     assert scene_from_dict(explicit) == paper
     # a scene file written before the time scale (its five options, alpha 0.01 per step)
     # reads back as that scene, not with the time scale added to it

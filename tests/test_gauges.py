@@ -196,7 +196,8 @@ def test_tongue_gauges_ignore_a_lone_drop(structure):
 @pytest.mark.parametrize("structure", [
     "1:1", "2:1", pytest.param("4:1", marks=pytest.mark.xfail(
         strict=True, reason="the 4:1 contact line shuffles on the lattice too (-0.16 to "
-        "+0.10 dr over 2 s; issue 7)")), "8:1", "vertical"])
+        "+0.10 dr over 2 s; issue 7); with gradient_moment: lattice it holds (below)")),
+    "8:1", "vertical"])
 def test_still_water_runup_within_a_tenth_of_a_spacing_with_the_default_scheme(structure):
     # Issue 7's gauge bound, met where the water itself holds still: the default scheme
     # (`scheme: filtered`: the corrected surface gradient, density relaxation on 0.01 s, the
@@ -214,5 +215,23 @@ def test_still_water_runup_within_a_tenth_of_a_spacing_with_the_default_scheme(s
     assert ds.attrs["status"] == "completed", ds.attrs["status_reason"]
     runup = ds["runup"].values / dr
     print(f"\n{structure}, the default scheme: run-up from {runup.min():+.3f} to "
+          f"{runup.max():+.3f} dr over 2 s")
+    assert np.abs(runup).max() < 0.1
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("structure", STRUCTURES)
+def test_still_water_runup_within_a_tenth_of_a_spacing_with_the_pressure_options(structure):
+    # The same 2 s with Eq. 16 divided by its lattice moment (gradient_moment: lattice; and
+    # surface_pressure: edge, which moves nothing): the 4:1 contact line holds too. Measured
+    # -0.090 to +0.079 dr on 1:1, -0.068 to +0.045 on 2:1, -0.089 to +0.066 on 4:1, -0.026 to
+    # +0.003 on 8:1 and -0.022 to +0.006 dr at the vertical wall.
+    dr = 0.02
+    sc = _still(structure, dr, t_end=2.0, dt=0.001, gradient_moment="lattice",
+                surface_pressure="edge")
+    ds = isph.run_scene(sc, threads=1)
+    assert ds.attrs["status"] == "completed", ds.attrs["status_reason"]
+    runup = ds["runup"].values / dr
+    print(f"\n{structure}, the pressure options: run-up from {runup.min():+.3f} to "
           f"{runup.max():+.3f} dr over 2 s")
     assert np.abs(runup).max() < 0.1

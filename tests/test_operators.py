@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from isph.neighbours import neighbour_list
-from isph.kernels import kernel_w
+from isph.kernels import kernel_w, lattice_moment
 from isph.operators import (FLUID, WALL, apply_laplacian, corrected_pressure_gradient,
                             density_summation, laplacian_coefficients, pressure_gradient,
                             velocity_filter)
@@ -57,6 +57,43 @@ def test_eq16_gradient_of_linear_field():
     gx, gz = pressure_gradient(x, z, p, rho, kind, parent, fs, start, index, MASS, H)
     assert gx[interior] == pytest.approx(50.0 / rho[interior], rel=0.015)
     assert gz[interior] == pytest.approx(-30.0 / rho[interior], rel=0.015)
+
+
+def test_eq16_divided_by_its_lattice_moment_is_exact_for_a_linear_field():
+    # gradient_moment: lattice. With every density at rho0, Eq. 16 on a full lattice gives a
+    # linear field's gradient times the lattice moment M = -sum_j V x_ij dW/dx_i exactly (the
+    # constant part cancels by symmetry): lattice_moment must be that sum, 0.9908 at h = 1.2 dr,
+    # and dividing by it must leave the gradient itself, to round-off. A moment summed over too
+    # short a reach, with the wrong sign or for another h / dr misses by 0.1 % or more.
+    x, z, _, interior = lattice()
+    start, index = neighbour_list(x, z, 2 * H)
+    rho = np.full(x.size, RHO0)
+    p = 2000.0 + 50.0 * x - 30.0 * z
+    kind = np.full(x.size, FLUID, np.int8)
+    parent = np.arange(x.size)
+    fs = np.zeros(x.size, bool)
+    moment = lattice_moment(H / DR)
+    assert moment == pytest.approx(0.9908, abs=5e-5)
+    gx, gz = pressure_gradient(x, z, p, rho, kind, parent, fs, start, index, MASS, H)
+    assert gx[interior] == pytest.approx(moment * 50.0 / RHO0, rel=1e-12)
+    assert gz[interior] == pytest.approx(moment * -30.0 / RHO0, rel=1e-12)
+    gx, gz = pressure_gradient(x, z, p, rho, kind, parent, fs, start, index, MASS, H,
+                               1.0 / moment)
+    assert gx[interior] == pytest.approx(50.0 / RHO0, rel=1e-12)
+    assert gz[interior] == pytest.approx(-30.0 / RHO0, rel=1e-12)
+    # surface particles keep twice the sum (the paper's Section 3.1), whatever the factor
+    fs[interior[0]] = True
+    gx2, _ = pressure_gradient(x, z, p, rho, kind, parent, fs, start, index, MASS, H,
+                               1.0 / moment)
+    assert gx2[interior[0]] == pytest.approx(2.0 * moment * 50.0 / RHO0, rel=1e-12)
+
+
+def test_the_lattice_moment_tends_to_the_kernels_integral():
+    # the lattice sum is a quadrature of an integral equal to 1: its error falls as the support
+    # holds more lattice sites (1 %, 0.09 %, 0.015 % at h / dr = 1.2, 2, 3)
+    errors = [abs(lattice_moment(r) - 1.0) for r in (1.2, 2.0, 3.0)]
+    assert errors[0] > errors[1] > errors[2]
+    assert errors[2] < 2e-4
 
 
 def test_corrected_gradient_is_exact_for_linear_field_on_disordered_particles(rng):

@@ -267,8 +267,11 @@ def test_per_step_relaxation_diverges_at_half_the_step_and_says_so():
     # The per-step form at the study's alpha = 0.01: its pressure grows as 1/dt^2, a detached
     # blob goes to -92 kPa, then +283 kPa, and a particle would leave the flume at t = 0.95 s;
     # the energy bound stops it first, at t = 0.837 s (52 J/m gained, 16 J/m allowed). The
-    # run must end `diverged` with the check that stopped it and the time, not run on.
-    rec = _test20_at_half_step(density_relaxation=0.01)
+    # run must end `diverged` with the check that stopped it and the time, not run on. This is
+    # the filtered scheme with Eq. 16 as the paper writes it (gradient_moment: none, as it was
+    # when the per-step form was judged): with its lattice moment divided out, the same run
+    # gets past 0.96 s.
+    rec = _test20_at_half_step(density_relaxation=0.01, gradient_moment="none")
     assert rec.status == "diverged"
     assert split_reason(rec.status_reason)[0] == "energy bound", rec.status_reason
     assert 0.8 < rec.step_time[-1] < 0.96, rec.status_reason

@@ -131,3 +131,33 @@ def test_ten_seconds_of_still_water_hold_against_a_one_to_one_slope_with_the_def
     # issue 7's bounds: 0.5 dr from t = 1 s and 0.5 %
     assert disp.max() < 0.5
     assert abs(volume) < 0.005
+
+
+# --- 10 s of still water with the pressure options over the default scheme (issue 7) ---------
+
+@pytest.mark.slow
+@pytest.mark.parametrize("structure", ["none", "1:1"])
+def test_ten_seconds_of_still_water_hold_with_the_bed_pressure_right(structure):
+    # gradient_moment: lattice and surface_pressure: edge over the default scheme, the scenes
+    # of the two tests above (the flat flume from +-0.1 dr of noise, the 1:1 slope from the
+    # lattice with displacements from t = 1 s). Issue 7's three bounds: largest displacement
+    # 0.5 dr, volume 0.5 %, bed pressure 1 % of rho g d. Measured 0.17 dr, -0.03 %, 1.009 (flat)
+    # and 0.38 dr, -0.31 %, 1.009 (1:1); the default scheme reads its bed 0.967.
+    keys = {"gradient_moment": "lattice", "surface_pressure": "edge", "t_end": 10.0}
+    if structure == "none":
+        sc = scene(snapshots=[0.0], perturbation={"amplitude": 0.1, "seed": 1}, **keys)
+        since = 0
+    else:
+        sc = scene(structure="1:1", snapshots=[0.0, 1.0], **keys)
+        since = 1
+    rec, state, flume = simulate(sc)
+    assert rec.status == "completed"
+    disp, volume = _drift(rec, state, since=since)
+    bed = ((state.kind == WALL) & (state.z < 0) & (state.x > 3 * DR)
+           & (state.x < flume.x_toe - 3 * DR))
+    ratio = state.p[bed].mean() / (RHO * G * D)
+    print(f"\n{structure}, the pressure options, 10 s: largest displacement {disp.max():.2f} dr, "
+          f"mean {disp.mean():.3f} dr, volume {volume:+.2%}, bed pressure {ratio:.4f} rho g d")
+    assert disp.max() < 0.5
+    assert abs(volume) < 0.005
+    assert abs(ratio - 1.0) < 0.01
