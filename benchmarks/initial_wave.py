@@ -20,6 +20,7 @@ centroid of eta^2 (isph.diagnostics.surface_elevation on every snapshot, every 0
 
     python benchmarks/initial_wave.py [--spacings 0.02 0.01 0.005] [--waves paper steady grimshaw]
                                       [--dt DT] [--out DIR] [--force] [--table FILE]
+                                      [--key KEY=VALUE ...]
 
 Runs go to DIR (default results/benchmarks/initial_wave/, not committed) as WAVE_drDR.nc
 (WAVE_drDR_dtDT.nc with --dt); a run whose file exists is not run again (its file is read, and
@@ -53,8 +54,9 @@ WAVES = {
 }
 
 
-def scene_for(wave: str, dr: float, cfg: dict, dt: float | None = None) -> dict:
-    raw = convergence_scene(dr, cfg["convergence"], cfg.get("scene_defaults"))
+def scene_for(wave: str, dr: float, cfg: dict, dt: float | None = None,
+              keys: dict | None = None) -> dict:
+    raw = {**convergence_scene(dr, cfg["convergence"], cfg.get("scene_defaults")), **(keys or {})}
     raw["wave"] = {**raw["wave"], **WAVES[wave][0]}
     raw["name"] = f"initial wave {wave}, dr = {dr:g} m"
     if dt is not None:
@@ -121,10 +123,13 @@ def main(argv=None):
                     help="time step [s] (default: config.yaml convergence.dt); run files then "
                          "end in _dtDT.nc")
     ap.add_argument("--force", action="store_true", help="run again even where a run file exists")
+    ap.add_argument("--key", nargs="*", default=[], metavar="KEY=VALUE",
+                    help="more scene keys, values read as YAML (use a --out of their own)")
     ap.add_argument("--table", default=str(ROOT / "benchmarks" / "initial_wave.txt"))
     given = sys.argv[1:] if argv is None else argv
     args = ap.parse_args(given)
     cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
+    keys = {k: yaml.safe_load(v) for k, v in (a.split("=", 1) for a in args.key)}
     spacings = args.spacings or [float(s) for s in cfg["convergence"]["spacings"]]
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -147,7 +152,7 @@ def main(argv=None):
         for wave in args.waves:
             path = out / (f"{wave}_dr{dr:g}.nc" if args.dt is None else f"{wave}_dr{dr:g}_dt{args.dt:g}.nc")
             if args.force or not path.exists():
-                run_to_file(scene_for(wave, dr, cfg, args.dt), path, threads=1, log=sys.stderr,
+                run_to_file(scene_for(wave, dr, cfg, args.dt, keys), path, threads=1, log=sys.stderr,
                             prefix=f"[{wave} dr={dr:g}] ")
             m = measure(path, wave)
             lines.append(f"| {wave} | {dr:g} | {m['n']} | {m['mean']:.1%} | {m['max']:.1%} | "

@@ -192,6 +192,19 @@ def test_tongue_gauges_ignore_a_lone_drop(structure):
         assert m.runup_particle == pytest.approx(clean.runup_particle, abs=1e-12)
 
 
+def _two_seconds_of_still_water(structure, label, **keys):
+    """The gauge's run-up over every output (0.01 s) of 2 s of still water at dr = 0.02 m [dr],
+    printed with ``label``."""
+    dr = 0.02
+    sc = _still(structure, dr, t_end=2.0, dt=0.001, **keys)
+    ds = isph.run_scene(sc, threads=1)
+    assert ds.attrs["status"] == "completed", ds.attrs["status_reason"]
+    runup = ds["runup"].values / dr
+    print(f"\n{structure}, {label}: run-up from {runup.min():+.3f} to {runup.max():+.3f} dr "
+          "over 2 s")
+    return sc, runup
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("structure", [
     "1:1", "2:1", pytest.param("4:1", marks=pytest.mark.xfail(
@@ -206,16 +219,10 @@ def test_still_water_runup_within_a_tenth_of_a_spacing_with_the_default_scheme(s
     # (0.01 s) of 2 s at dr = 0.02 m; measured -0.090 to +0.082 dr on 1:1, -0.067 to +0.049 on
     # 2:1, -0.025 to +0.003 on 8:1 and -0.021 to +0.006 dr at the vertical wall. On lines the
     # slopes read down to -0.28 to -0.39 dr, the water settling into the staircase gap.
-    dr = 0.02
-    sc = _still(structure, dr, t_end=2.0, dt=0.001)
+    sc, runup = _two_seconds_of_still_water(structure, "the default scheme")
     assert (sc.free_surface_gradient, sc.density_relaxation_time, sc.waterline_walls,
             sc.velocity_filter, sc.solid_layout) == ("corrected", 0.01, "extrapolated", 0.1,
                                                      "lattice")
-    ds = isph.run_scene(sc, threads=1)
-    assert ds.attrs["status"] == "completed", ds.attrs["status_reason"]
-    runup = ds["runup"].values / dr
-    print(f"\n{structure}, the default scheme: run-up from {runup.min():+.3f} to "
-          f"{runup.max():+.3f} dr over 2 s")
     assert np.abs(runup).max() < 0.1
 
 
@@ -226,12 +233,6 @@ def test_still_water_runup_within_a_tenth_of_a_spacing_with_the_pressure_options
     # surface_pressure: edge, which moves nothing): the 4:1 contact line holds too. Measured
     # -0.090 to +0.079 dr on 1:1, -0.068 to +0.045 on 2:1, -0.089 to +0.066 on 4:1, -0.026 to
     # +0.003 on 8:1 and -0.022 to +0.006 dr at the vertical wall.
-    dr = 0.02
-    sc = _still(structure, dr, t_end=2.0, dt=0.001, gradient_moment="lattice",
-                surface_pressure="edge")
-    ds = isph.run_scene(sc, threads=1)
-    assert ds.attrs["status"] == "completed", ds.attrs["status_reason"]
-    runup = ds["runup"].values / dr
-    print(f"\n{structure}, the pressure options: run-up from {runup.min():+.3f} to "
-          f"{runup.max():+.3f} dr over 2 s")
+    _, runup = _two_seconds_of_still_water(structure, "the pressure options",
+                                           gradient_moment="lattice", surface_pressure="edge")
     assert np.abs(runup).max() < 0.1

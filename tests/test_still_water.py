@@ -10,6 +10,14 @@ from conftest import scene
 D, DR, G, RHO = 0.2, 0.02, 9.81, 1000.0
 
 
+def _bed(state, flume):
+    """Mean pressure of the bed's wall particles 3 dr and more from the end walls and the toe,
+    over rho g d."""
+    bed = ((state.kind == WALL) & (state.z < 0) & (state.x > 3 * DR)
+           & (state.x < flume.x_toe - 3 * DR))
+    return state.p[bed].mean() / (RHO * G * D)
+
+
 def _drift(rec, state, since=0):
     """Fluid displacements [dr] from snapshot ``since`` to the end, and the fluid volume
     sum m / rho at the end against the first snapshot's, less 1."""
@@ -47,8 +55,7 @@ def test_particles_stay_put(still_water):
 @pytest.mark.slow
 def test_bed_pressure_is_hydrostatic(still_water):
     sc, rec, state, flume = still_water
-    bed = (state.kind == WALL) & (state.z < 0) & (state.x > 3 * DR) & (state.x < flume.x_toe - 3 * DR)
-    ratio = state.p[bed].mean() / (RHO * G * D)
+    ratio = _bed(state, flume)
     print(f"\nbed pressure / (rho g d) = {ratio:.4f}")
     assert abs(ratio - 1.0) < 0.03
 
@@ -78,8 +85,7 @@ def test_ten_seconds_of_still_water_hold_with_the_waterline_options(still_water_
     rec, state, flume = still_water_10s
     assert rec.status == "completed"
     disp, volume = _drift(rec, state)
-    bed = (state.kind == WALL) & (state.z < 0) & (state.x > 3 * DR) & (state.x < flume.x_toe - 3 * DR)
-    ratio = state.p[bed].mean() / (RHO * G * D)
+    ratio = _bed(state, flume)
     print(f"\nstill water after 10 s: largest displacement {disp.max():.2f} dr, mean "
           f"{disp.mean():.3f} dr, volume {volume:+.2%}, bed pressure {ratio:.3f} rho g d")
     # Issue 7's bounds: 0.5 dr and 0.5 % (measured 0.08 dr, -0.12 %). The bed pressure misses
@@ -153,9 +159,7 @@ def test_ten_seconds_of_still_water_hold_with_the_bed_pressure_right(structure):
     rec, state, flume = simulate(sc)
     assert rec.status == "completed"
     disp, volume = _drift(rec, state, since=since)
-    bed = ((state.kind == WALL) & (state.z < 0) & (state.x > 3 * DR)
-           & (state.x < flume.x_toe - 3 * DR))
-    ratio = state.p[bed].mean() / (RHO * G * D)
+    ratio = _bed(state, flume)
     print(f"\n{structure}, the pressure options, 10 s: largest displacement {disp.max():.2f} dr, "
           f"mean {disp.mean():.3f} dr, volume {volume:+.2%}, bed pressure {ratio:.4f} rho g d")
     assert disp.max() < 0.5

@@ -1,0 +1,85 @@
+"""The run-up gauge in still water: its range over every output of T s on each structure.
+
+Still water, d = 0.2 m, from the lattice, dt / dr = 0.05 s/m, the gauge read every 0.01 s (the
+scene of tests/test_gauges.py's "within a tenth of a spacing" tests), one thread a run, two
+runs at a time. Issue 7's bound is 0.1 dr on every structure at dr = 0.02 and 0.01 m over 2 s;
+the suite runs dr = 0.02 m over 2 s, and this script also dr = 0.01 m (about 1 min a run).
+
+    python benchmarks/still_water_gauge.py [--dr 0.02 0.01] [--t-end 2] [--jobs 2]
+                                           [--key KEY=VALUE ...] [--table FILE]
+
+``--key`` adds scene keys (values read as YAML), e.g. ``--key gradient_moment=lattice``. The
+table is printed and written to FILE (default benchmarks/still_water_gauge.txt) with the date,
+the git commit and the command.
+"""
+from __future__ import annotations
+
+import argparse
+import shlex
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from datetime import datetime, timezone
+from pathlib import Path
+
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+STRUCTURES = ["1:1", "2:1", "4:1", "8:1", "vertical"]
+DEPTH = 0.2
+
+
+def gauge_range(structure: str, dr: float, t_end: float, keys: dict) -> tuple:
+    """(lowest, highest) run-up over the run's outputs [dr], and the run's status."""
+    import isph
+    from isph._jit import set_threads
+
+    set_threads(1)
+    raw = {"dr": dr, "depth": DEPTH, "structure": structure, "t_end": t_end, "dt": 0.05 * dr,
+           **keys}
+    ds = isph.run_scene(raw, threads=1)
+    runup = ds["runup"].values / dr
+    return float(runup.min()), float(runup.max()), ds.attrs["status"]
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--dr", nargs="*", type=float, default=[0.02, 0.01])
+    ap.add_argument("--t-end", type=float, default=2.0)
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--key", nargs="*", default=[], metavar="KEY=VALUE",
+                    help="more scene keys, values read as YAML")
+    ap.add_argument("--table", default=str(ROOT / "benchmarks" / "still_water_gauge.txt"))
+    given = sys.argv[1:] if argv is None else argv
+    args = ap.parse_args(given)
+    sys.path.insert(0, str(ROOT))
+    from isph.provenance import git_commit
+
+    keys = {k: yaml.safe_load(v) for k, v in (a.split("=", 1) for a in args.key)}
+    cells = [(s, dr) for dr in args.dr for s in STRUCTURES]
+    with ProcessPoolExecutor(args.jobs) as pool:
+        res = list(pool.map(gauge_range, [s for s, _ in cells], [dr for _, dr in cells],
+                            [args.t_end] * len(cells), [keys] * len(cells)))
+    found = dict(zip(cells, res))
+    lines = [f"# python {shlex.join(['benchmarks/still_water_gauge.py'] + list(given))}",
+             f"# {datetime.now(timezone.utc).isoformat(timespec='seconds')}, isph at "
+             f"{git_commit()}; still water, d = {DEPTH} m, {args.t_end:g} s, dt / dr = 0.05 s/m, "
+             "scene keys: " + (", ".join(f"{k}: {v}" for k, v in keys.items()) or "the defaults"),
+             "",
+             "| dr [m] | " + " | ".join(STRUCTURES) + " |",
+             "| --- |" + " --- |" * len(STRUCTURES)]
+    for dr in args.dr:
+        row = []
+        for s in STRUCTURES:
+            lo, hi, status = found[(s, dr)]
+            mark = "**" if max(-lo, hi) >= 0.1 else ""
+            row.append(f"{mark}{lo:+.3f} to {hi:+.3f}{mark}"
+                       + ("" if status == "completed" else f" ({status})"))
+        lines.append(f"| {dr:g} | " + " | ".join(row) + " |")
+    lines += ["", "gauge run-up over every output [dr]; in bold where it leaves the 0.1 dr band"]
+    text = "\n".join(lines) + "\n"
+    print(text, end="")
+    Path(args.table).write_text(text)
+
+
+if __name__ == "__main__":
+    main()
