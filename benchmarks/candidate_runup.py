@@ -37,7 +37,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 from isph.parameters import SCHEMES  # noqa: E402
 
-CANDIDATE = dict(SCHEMES["filtered"])  # the five keys of the default scheme
+CANDIDATE = dict(SCHEMES["filtered"])  # the default scheme's keys (eight since d67478a)
 
 
 def run_case(test, keys):
