@@ -21,6 +21,7 @@ from concurrent.futures import ProcessPoolExecutor
 from datetime import datetime, timezone
 from pathlib import Path
 
+import numpy as np
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -29,7 +30,8 @@ DEPTH = 0.2
 
 
 def gauge_range(structure: str, dr: float, t_end: float, keys: dict) -> tuple:
-    """(lowest, highest) run-up over the run's outputs [dr], and the run's status."""
+    """(lowest, highest) run-up over the run's outputs [dr], the times of the outputs outside
+    the 0.1 dr band [s], and the run's status."""
     import isph
     from isph._jit import set_threads
 
@@ -38,7 +40,8 @@ def gauge_range(structure: str, dr: float, t_end: float, keys: dict) -> tuple:
            **keys}
     ds = isph.run_scene(raw, threads=1)
     runup = ds["runup"].values / dr
-    return float(runup.min()), float(runup.max()), ds.attrs["status"]
+    outside = ds["time"].values[np.abs(runup) >= 0.1]
+    return float(runup.min()), float(runup.max()), outside, ds.attrs["status"]
 
 
 def main(argv=None):
@@ -70,12 +73,15 @@ def main(argv=None):
     for dr in args.dr:
         row = []
         for s in STRUCTURES:
-            lo, hi, status = found[(s, dr)]
-            mark = "**" if max(-lo, hi) >= 0.1 else ""
-            row.append(f"{mark}{lo:+.3f} to {hi:+.3f}{mark}"
-                       + ("" if status == "completed" else f" ({status})"))
+            lo, hi, outside, status = found[(s, dr)]
+            cell = f"{lo:+.3f} to {hi:+.3f}"
+            if outside.size:
+                cell = (f"**{cell}** ({outside.size} outputs, {outside.min():.2f}-"
+                        f"{outside.max():.2f} s)")
+            row.append(cell + ("" if status == "completed" else f" ({status})"))
         lines.append(f"| {dr:g} | " + " | ".join(row) + " |")
-    lines += ["", "gauge run-up over every output [dr]; in bold where it leaves the 0.1 dr band"]
+    lines += ["", "gauge run-up over every output [dr]; in bold where it leaves the 0.1 dr band, "
+              "with the number of outputs outside it and the first and last of their times"]
     text = "\n".join(lines) + "\n"
     print(text, end="")
     Path(args.table).write_text(text)
