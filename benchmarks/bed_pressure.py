@@ -15,7 +15,7 @@ runs at a time. At t = T, over the particles 3 dr and more from the end walls:
 - ``line at z = 0``: the line's value at the bed face, over rho g d.
 
 The deficit 1 - bed is printed with the observed order between neighbouring spacings,
-log2(deficit(2 dr) / deficit(dr)).
+log2(|deficit(2 dr)| / |deficit(dr)|) (the size of the error, whichever its sign).
 
     python benchmarks/bed_pressure.py [--dr 0.04 0.02 0.01 0.005] [--t-end 2] [--jobs 2]
                                       [--scheme filtered|paper] [--key KEY=VALUE ...]
@@ -105,7 +105,7 @@ def main():
     prev = None
     for r in sorted(res, key=lambda r: -r["dr"]):
         deficit = 1.0 - r["bed"]
-        order = (math.log2(prev / deficit) if prev and deficit > 0 and prev > 0 else math.nan)
+        order = math.log2(abs(prev) / abs(deficit)) if prev and deficit else math.nan
         lines.append(f"| {r['dr']:g} | {DEPTH / r['dr']:.0f} | {r['status']} | {r['bed']:.4f} | "
                      f"{deficit:+.4f} | {order:.2f} | {r['face']:.4f} | {r['slope']:.4f} | "
                      f"{r['zero_below_d']:.3f} | {r['line_at_bed']:.4f} |")
