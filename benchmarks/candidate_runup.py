@@ -49,7 +49,7 @@ def run_case(test, keys):
     set_threads(1)
     cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
     case = next(c for c in cfg["runup"]["cases"] if c["test"] == test)
-    # the keys over the paper's scheme, so that each of the five is the candidate's or --set's
+    # the keys over the paper's scheme, so that each of them is the candidate's or --set's
     raw = {**runup_scene(case, cfg["runup"], cfg.get("scene_defaults")), "scheme": "paper", **keys}
     rec, _, _ = simulate(scene_from_dict(raw))
     d = case["d"]
@@ -85,9 +85,9 @@ def main(argv=None):
     lines = [f"# python {shlex.join(['benchmarks/candidate_runup.py'] + list(given))}",
              f"# {datetime.now(timezone.utc).isoformat(timespec='seconds')}, isph at "
              f"{git_commit()}, one thread a run, {args.jobs} at a time; candidate keys {keys}; "
-             f"the paper's scheme from results/runup.nc ({study.attrs.get('run_git_commits', '?')})",
+             f"the committed study from results/runup.nc ({study.attrs.get('run_git_commits', '?')})",
              "",
-             "| test | slope | a/d | d [m] | R/d, the paper's scheme (committed) | R/d, the "
+             "| test | slope | a/d | d [m] | R/d, the committed study | R/d, the "
              "candidate (highest particle) | Eq. 25 R/d | Hall-Watts R/d | candidate status |",
              "| ---: | :---: | ---: | ---: | ---: | ---: | ---: | ---: | :---: |"]
     ratio = []
@@ -102,7 +102,7 @@ def main(argv=None):
                      f"{float(study.paper_fit_runup_over_d.values[k]):.3f} | "
                      + (f"{hw:.3f}" if slope == "1:1" else f"({hw:.3f})") + f" | {status} |")
     ratio = np.asarray(ratio)
-    lines += ["", f"candidate / the paper's scheme, gauge: median {np.median(ratio):+.1%}, "
+    lines += ["", f"candidate / the committed study, gauge: median {np.median(ratio):+.1%}, "
                   f"range {ratio.min():+.1%} to {ratio.max():+.1%}"]
     text = "\n".join(lines) + "\n"
     print(text, end="")
