@@ -38,9 +38,9 @@ from datetime import datetime, timezone
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from still_rows import face_pressure, row_pressures
+from scene_keys import parse_keys
 
 ROOT = Path(__file__).resolve().parents[1]
 DEPTH, RHO, G = 0.2, 1000.0, 9.81
@@ -85,7 +85,7 @@ def main():
                     help="more scene keys, values read as YAML")
     ap.add_argument("--table", default=str(ROOT / "benchmarks" / "bed_pressure.txt"))
     args = ap.parse_args()
-    keys = {k: yaml.safe_load(v) for k, v in (a.split("=", 1) for a in args.key)}
+    keys = parse_keys(args.key)
     sys.path.insert(0, str(ROOT))
     from isph.provenance import git_commit
 

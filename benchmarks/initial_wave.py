@@ -45,6 +45,7 @@ from isph.io import read_netcdf
 from isph.provenance import git_commit
 from isph.simulation import run_to_file
 from isph.study import convergence_scene, crest_errors
+from scene_keys import parse_keys
 
 ROOT = Path(__file__).resolve().parents[1]
 WAVES = {
@@ -129,7 +130,7 @@ def main(argv=None):
     given = sys.argv[1:] if argv is None else argv
     args = ap.parse_args(given)
     cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
-    keys = {k: yaml.safe_load(v) for k, v in (a.split("=", 1) for a in args.key)}
+    keys = parse_keys(args.key)
     spacings = args.spacings or [float(s) for s in cfg["convergence"]["spacings"]]
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)

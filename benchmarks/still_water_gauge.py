@@ -22,7 +22,8 @@ from datetime import datetime, timezone
 from pathlib import Path
 
 import numpy as np
-import yaml
+
+from scene_keys import parse_keys
 
 ROOT = Path(__file__).resolve().parents[1]
 STRUCTURES = ["1:1", "2:1", "4:1", "8:1", "vertical"]
@@ -57,7 +58,7 @@ def main(argv=None):
     sys.path.insert(0, str(ROOT))
     from isph.provenance import git_commit
 
-    keys = {k: yaml.safe_load(v) for k, v in (a.split("=", 1) for a in args.key)}
+    keys = parse_keys(args.key)
     cells = [(s, dr) for dr in args.dr for s in STRUCTURES]
     with ProcessPoolExecutor(args.jobs) as pool:
         res = list(pool.map(gauge_range, [s for s, _ in cells], [dr for _, dr in cells],

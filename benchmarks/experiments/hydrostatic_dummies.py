@@ -20,6 +20,7 @@ import yaml
 HERE = Path(__file__).resolve().parent
 sys.path[:0] = [str(HERE.parents[1]), str(HERE.parent)]
 
+from scene_keys import parse_keys  # noqa: E402
 from velocity_filter import ROOT, _still, run_cell  # noqa: E402  (the benchmark's measures)
 
 DEFAULT = {"scheme": "filtered"}  # over velocity_filter.py's base scenes, which say paper
@@ -44,7 +45,7 @@ def main():
 
     set_threads(1)
     task = sys.argv[1]
-    keys = {**DEFAULT, **{k: yaml.safe_load(v) for k, v in (a.split("=", 1) for a in sys.argv[2:])}}
+    keys = {**DEFAULT, **parse_keys(sys.argv[2:])}
     if task == "flatclean":
         result = _still(keys, "none", 10.0, 0.0)
     elif task in ("test5", "test21"):
