@@ -12,17 +12,10 @@ import pytest
 from isph.operators import FLUID, WALL
 from isph.simulation import simulate
 
-from conftest import scene
+from conftest import bed_pressure, scene
 
-D, G, RHO = 0.2, 9.81, 1000.0
+G, RHO = 9.81, 1000.0
 OPTIONS = {"gradient_moment": "lattice", "surface_pressure": "edge"}
-
-
-def _bed(state, flume, dr):
-    """Mean pressure of the bed's wall particles 3 dr and more from the end walls, / rho g d."""
-    bed = ((state.kind == WALL) & (state.z < 0.0) & (state.z > -dr) & (state.x > 3 * dr)
-           & (state.x < flume.x_toe - 3 * dr))
-    return state.p[bed].mean() / (RHO * G * D)
 
 
 def test_the_edge_datum_moves_nothing_and_adds_half_a_spacings_head():
@@ -60,6 +53,6 @@ def test_still_water_bed_pressure_is_rho_g_d_within_one_percent(dr, bound):
     sc = scene(flume_length=2.0, dr=dr, t_end=2.0, dt=0.05 * dr, **OPTIONS)
     rec, state, flume = simulate(sc)
     assert rec.status == "completed"
-    ratio = _bed(state, flume, dr)
+    ratio = bed_pressure(state, flume)
     print(f"\nbed pressure after 2 s at dr = {dr}: {ratio:.4f} rho g d")
     assert abs(ratio - 1.0) < bound

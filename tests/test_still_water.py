@@ -2,20 +2,12 @@
 import numpy as np
 import pytest
 
-from isph.operators import FLUID, WALL
+from isph.operators import FLUID
 from isph.simulation import simulate
 
-from conftest import scene
+from conftest import bed_pressure, scene
 
-D, DR, G, RHO = 0.2, 0.02, 9.81, 1000.0
-
-
-def _bed(state, flume):
-    """Mean pressure of the bed's wall particles 3 dr and more from the end walls and the toe,
-    over rho g d."""
-    bed = ((state.kind == WALL) & (state.z < 0) & (state.x > 3 * DR)
-           & (state.x < flume.x_toe - 3 * DR))
-    return state.p[bed].mean() / (RHO * G * D)
+D, DR = 0.2, 0.02
 
 
 def _drift(rec, state, since=0):
@@ -55,7 +47,7 @@ def test_particles_stay_put(still_water):
 @pytest.mark.slow
 def test_bed_pressure_is_hydrostatic(still_water):
     sc, rec, state, flume = still_water
-    ratio = _bed(state, flume)
+    ratio = bed_pressure(state, flume)
     print(f"\nbed pressure / (rho g d) = {ratio:.4f}")
     assert abs(ratio - 1.0) < 0.03
 
@@ -85,7 +77,7 @@ def test_ten_seconds_of_still_water_hold_with_the_waterline_options(still_water_
     rec, state, flume = still_water_10s
     assert rec.status == "completed"
     disp, volume = _drift(rec, state)
-    ratio = _bed(state, flume)
+    ratio = bed_pressure(state, flume)
     print(f"\nstill water after 10 s: largest displacement {disp.max():.2f} dr, mean "
           f"{disp.mean():.3f} dr, volume {volume:+.2%}, bed pressure {ratio:.3f} rho g d")
     # Issue 7's bounds: 0.5 dr and 0.5 % (measured 0.08 dr, -0.12 %). The bed pressure misses
@@ -159,7 +151,7 @@ def test_ten_seconds_of_still_water_hold_with_the_bed_pressure_right(structure):
     rec, state, flume = simulate(sc)
     assert rec.status == "completed"
     disp, volume = _drift(rec, state, since=since)
-    ratio = _bed(state, flume)
+    ratio = bed_pressure(state, flume)
     print(f"\n{structure}, the pressure options, 10 s: largest displacement {disp.max():.2f} dr, "
           f"mean {disp.mean():.3f} dr, volume {volume:+.2%}, bed pressure {ratio:.4f} rho g d")
     assert disp.max() < 0.5
