@@ -37,8 +37,8 @@ STOPS = ("t_end", "receded")
 SCHEMES = {
     "filtered": {"free_surface_gradient": "corrected", "density_relaxation": 0.0,
                  "density_relaxation_time": 0.01, "waterline_walls": "extrapolated",
-                 "solid_layout": "lattice", "velocity_filter": 0.1, "gradient_moment": "none",
-                 "surface_pressure": "particles"},
+                 "solid_layout": "lattice", "velocity_filter": 0.1, "gradient_moment": "lattice",
+                 "surface_pressure": "edge"},
     "paper": {"free_surface_gradient": "doubled", "density_relaxation": 0.0,
               "density_relaxation_time": 0.0, "waterline_walls": "ppe", "solid_layout": "lines",
               "velocity_filter": 0.0, "gradient_moment": "none", "surface_pressure": "particles"},

@@ -119,7 +119,7 @@ def test_scheme_presets_the_eight_options_and_a_given_key_overrides_its_preset()
                "surface_pressure")
     default, paper = scene_from_dict(GOOD), scene_from_dict(with_(scheme="paper"))
     assert [getattr(default, k) for k in options] == ["corrected", 0.0, 0.01, "extrapolated",
-                                                      "lattice", 0.1, "none", "particles"]
+                                                      "lattice", 0.1, "lattice", "edge"]
     assert [getattr(paper, k) for k in options] == ["doubled", 0.0, 0.0, "ppe", "lines", 0.0,
                                                     "none", "particles"]
     mixed = scene_from_dict(with_(scheme="paper", velocity_filter=0.2))

@@ -1,10 +1,10 @@
 """The bed pressure of still water, and the pressure's datum (issue 7, second bullet).
 
-Two options over the default scheme (not the paper's, not yet the default): the pressure
+Two keys of the default scheme since the twentieth session (not the paper's): the pressure
 written with its zero at the water's edge (``surface_pressure: edge``) and Eq. 16 below the
-surface divided by its lattice moment (``gradient_moment: lattice``). Without them the default
-scheme holds P = 0 at the surface particles' centres, half a spacing below the surface, and
-reads the bed 3.3 % low at dr = 0.02 m (benchmarks/bed_pressure.txt).
+surface divided by its lattice moment (``gradient_moment: lattice``). Without them the scheme
+holds P = 0 at the surface particles' centres, half a spacing below the surface, and reads the
+bed 3.3 % low at dr = 0.02 m (benchmarks/bed_pressure.txt).
 """
 import numpy as np
 import pytest

@@ -206,33 +206,29 @@ def _two_seconds_of_still_water(structure, label, **keys):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("structure", [
-    "1:1", "2:1", pytest.param("4:1", marks=pytest.mark.xfail(
-        strict=True, reason="the 4:1 contact line shuffles on the lattice too (-0.16 to "
-        "+0.10 dr over 2 s; issue 7); with gradient_moment: lattice it holds (below)")),
-    "8:1", "vertical"])
+@pytest.mark.parametrize("structure", STRUCTURES)
 def test_still_water_runup_within_a_tenth_of_a_spacing_with_the_default_scheme(structure):
-    # Issue 7's gauge bound, met where the water itself holds still: the default scheme
-    # (`scheme: filtered`: the corrected surface gradient, density relaxation on 0.01 s, the
-    # waterline walls extrapolated, the velocity filter at 0.1 and the solid on the fluid
-    # lattice; README, "The velocity filter and the solid on the lattice"). Every output
-    # (0.01 s) of 2 s at dr = 0.02 m; measured -0.090 to +0.082 dr on 1:1, -0.067 to +0.049 on
-    # 2:1, -0.025 to +0.003 on 8:1 and -0.021 to +0.006 dr at the vertical wall. On lines the
-    # slopes read down to -0.28 to -0.39 dr, the water settling into the staircase gap.
+    # Issue 7's gauge bound with the default scheme (`scheme: filtered`: the corrected surface
+    # gradient, density relaxation on 0.01 s, the waterline walls extrapolated, the velocity
+    # filter at 0.1, the solid on the fluid lattice, Eq. 16 divided by its lattice moment and
+    # the pressure's zero at the water's edge; README, "The scheme"). Every output (0.01 s) of
+    # 2 s at dr = 0.02 m; measured -0.090 to +0.079 dr on 1:1, -0.068 to +0.045 on 2:1, -0.089
+    # to +0.066 on 4:1, -0.026 to +0.003 on 8:1 and -0.022 to +0.006 dr at the vertical wall.
+    # Without the lattice moment the 4:1 contact line shuffles (-0.16 to +0.10 dr; below); on
+    # lines the slopes read down to -0.28 to -0.39 dr, the water settling into the staircase.
     sc, runup = _two_seconds_of_still_water(structure, "the default scheme")
     assert (sc.free_surface_gradient, sc.density_relaxation_time, sc.waterline_walls,
-            sc.velocity_filter, sc.solid_layout) == ("corrected", 0.01, "extrapolated", 0.1,
-                                                     "lattice")
+            sc.velocity_filter, sc.solid_layout, sc.gradient_moment) == (
+                "corrected", 0.01, "extrapolated", 0.1, "lattice", "lattice")
     assert np.abs(runup).max() < 0.1
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("structure", STRUCTURES)
-def test_still_water_runup_within_a_tenth_of_a_spacing_with_the_pressure_options(structure):
-    # The same 2 s with Eq. 16 divided by its lattice moment (gradient_moment: lattice; and
-    # surface_pressure: edge, which moves nothing): the 4:1 contact line holds too. Measured
-    # -0.090 to +0.079 dr on 1:1, -0.068 to +0.045 on 2:1, -0.089 to +0.066 on 4:1, -0.026 to
-    # +0.003 on 8:1 and -0.022 to +0.006 dr at the vertical wall.
-    _, runup = _two_seconds_of_still_water(structure, "the pressure options",
-                                           gradient_moment="lattice", surface_pressure="edge")
+@pytest.mark.xfail(strict=True, reason="without Eq. 16's lattice moment the 4:1 contact line "
+                   "shuffles (-0.16 to +0.10 dr over 2 s; issue 7)")
+def test_the_4_to_1_contact_line_shuffles_without_the_lattice_moment():
+    # What the moment fixes: the same 2 s on 4:1 with gradient_moment: none (the default
+    # until the twentieth session), where the hydrostatic slope is rho g / M, 0.9 % steep.
+    _, runup = _two_seconds_of_still_water("4:1", "without the lattice moment",
+                                           gradient_moment="none", surface_pressure="particles")
     assert np.abs(runup).max() < 0.1
