@@ -38,10 +38,11 @@ SCHEMES = {
     "filtered": {"free_surface_gradient": "corrected", "density_relaxation": 0.0,
                  "density_relaxation_time": 0.01, "waterline_walls": "extrapolated",
                  "solid_layout": "lattice", "velocity_filter": 0.1, "gradient_moment": "lattice",
-                 "surface_pressure": "edge"},
+                 "surface_pressure": "edge", "face_clearance": 0.0},
     "paper": {"free_surface_gradient": "doubled", "density_relaxation": 0.0,
               "density_relaxation_time": 0.0, "waterline_walls": "ppe", "solid_layout": "lines",
-              "velocity_filter": 0.0, "gradient_moment": "none", "surface_pressure": "particles"},
+              "velocity_filter": 0.0, "gradient_moment": "none", "surface_pressure": "particles",
+              "face_clearance": 0.0},
 }
 DEFAULT_SCHEME = "filtered"
 
@@ -113,7 +114,7 @@ KEYS = {
     "density": ("kg/m3", "0 < density <= 1e5", 1000.0, "reference density rho0"),
     "gravity": ("m/s2", "0 < gravity <= 100", 9.81, "gravitational acceleration g"),
     "scheme": ("-", " | ".join(SCHEMES), DEFAULT_SCHEME,
-               "the defaults of the eight keys below: filtered (this project's scheme: "
+               "the defaults of the nine keys below: filtered (this project's scheme: "
                f"{_preset_text('filtered')}; README, \"The scheme\") or paper (Memarzadeh & "
                f"Hejazi 2012: {_preset_text('paper')}); a key given itself overrides its preset"),
     "free_surface_gradient": ("-", "doubled | corrected",
@@ -155,6 +156,11 @@ KEYS = {
                          "where Eq. 19's Dirichlet condition holds it (particles, the paper's), or "
                          "at the water's edge half a spacing above them (edge, not the paper's: "
                          "the water's pressures gain rho0 g dr/2; the motion is the same)"),
+    "face_clearance": ("-", "0 <= face_clearance <= 0.5",
+                       SCHEMES[DEFAULT_SCHEME]["face_clearance"],
+                       "the no-penetration guard (not the paper's) puts a fluid particle that "
+                       "crossed a solid face back this many spacings in front of it (0: onto "
+                       "the face; README, \"The contact line at dr = 0.01 m\")"),
     "perturbation.amplitude": ("-", "0 <= amplitude <= 0.1", 0.0,
                                "initial fluid positions moved by independent uniform noise of "
                                "+-amplitude dr in x and z (a member of an ensemble, not the "
@@ -208,6 +214,7 @@ class Scene:
     solid_layout: str = SCHEMES[DEFAULT_SCHEME]["solid_layout"]
     gradient_moment: str = SCHEMES[DEFAULT_SCHEME]["gradient_moment"]
     surface_pressure: str = SCHEMES[DEFAULT_SCHEME]["surface_pressure"]
+    face_clearance: float = SCHEMES[DEFAULT_SCHEME]["face_clearance"]
     perturbation: float = 0.0
     perturbation_seed: int = 0
     ppe_solver: str = "amg"
@@ -228,7 +235,7 @@ class Scene:
                                  "free_surface_gradient", "density_relaxation",
                                  "density_relaxation_time", "waterline_walls", "solid_layout",
                                  "velocity_filter", "gradient_moment", "surface_pressure",
-                                 "name")}
+                                 "face_clearance", "name")}
         out["snapshots"] = list(d["snapshots"])
         out["snapshot_interval"] = d["snapshot_interval"]
         out["stop"] = d["stop"]
@@ -440,6 +447,9 @@ def scene_from_dict(raw: dict) -> Scene:
     surface_pressure = _choice("surface_pressure",
                                raw.get("surface_pressure", preset["surface_pressure"]),
                                SURFACE_PRESSURES)
+    face_clearance = _number("face_clearance",
+                             raw.get("face_clearance", preset["face_clearance"]),
+                             KEYS["face_clearance"][1], lo=0, hi=0.5)
     noise = _section(raw, "perturbation", ("amplitude", "seed"))
     perturbation = _number("perturbation.amplitude", noise.get("amplitude", 0.0),
                            KEYS["perturbation.amplitude"][1], lo=0, hi=0.1)
@@ -467,7 +477,8 @@ def scene_from_dict(raw: dict) -> Scene:
                  density_relaxation_time=relaxation_time, waterline_walls=waterline_walls,
                  velocity_filter=velocity_filter_eps,
                  solid_layout=solid_layout, gradient_moment=gradient_moment,
-                 surface_pressure=surface_pressure, perturbation=perturbation,
+                 surface_pressure=surface_pressure, face_clearance=face_clearance,
+                 perturbation=perturbation,
                  perturbation_seed=seed, ppe_solver=solver,
                  ppe_rtol=rtol, ppe_max_iter=max_iter, name=name)
 

@@ -33,10 +33,11 @@ SLOPE_ANGLE = {"1:1": math.atan(1.0), "2:1": math.atan(2.0), "4:1": math.atan(4.
 
 
 @exact
-def _put_back(x, z, u, w, movable, faces):
+def _put_back(x, z, u, w, movable, faces, clearance=0.0):
     """:meth:`Flume.keep_inside` for the faces of :meth:`Flume.face_table`, taken in order: a
-    particle with n . (r - r0) < 0 is moved along n onto the face and loses its velocity into
-    it, relative to the face. Returns how many were moved."""
+    particle with n . (r - r0) < 0 is moved along n to ``clearance`` [m] in front of the face
+    (0: onto it) and loses its velocity into it, relative to the face. Returns how many were
+    moved."""
     count = 0
     for i in range(x.shape[0]):
         if not movable[i]:
@@ -47,8 +48,8 @@ def _put_back(x, z, u, w, movable, faces):
             d = nx * (x[i] - px) + nz * (z[i] - pz)
             if d < 0.0:
                 moved = True
-                x[i] -= d * nx
-                z[i] -= d * nz
+                x[i] += (clearance - d) * nx
+                z[i] += (clearance - d) * nz
                 vn = (u[i] - face_u) * nx + w[i] * nz
                 into = vn if (vn < 0.0 or vn != vn) else 0.0
                 u[i] -= into * nx
@@ -68,6 +69,7 @@ class Flume:
     z_left: float         # top of the left end wall [m]
     vertices: np.ndarray  # polyline of the faces, fluid on its left, shape (k, 2)
     crest_x: float        # initial crest position [m] (0 for still water)
+    clearance: float = 0.0  # where keep_inside puts a particle back: this far in front [m]
 
     @property
     def x_end(self) -> float:
@@ -102,12 +104,14 @@ class Flume:
         return dist
 
     def keep_inside(self, x, z, u, w, movable, left_x=0.0, left_u=0.0):
-        """Put ``movable`` particles that crossed a face back onto it and remove their velocity
-        into the face, in place; returns how many were moved. A guard against lone particles
-        of a thin film slipping through the wall line, not part of the paper's scheme. The
-        left end wall may be a paddle: its face at ``left_x`` [m], moving at ``left_u`` [m/s]
-        (the velocity into it is then taken relative to it)."""
-        return int(_put_back(x, z, u, w, movable, self.face_table(left_x, left_u)))
+        """Put ``movable`` particles that crossed a face back, ``clearance`` in front of it
+        (scene key ``face_clearance``; 0: onto it), and remove their velocity into the face,
+        in place; returns how many were moved. A guard against lone particles of a thin film
+        slipping through the wall line, not part of the paper's scheme. The left end wall may
+        be a paddle: its face at ``left_x`` [m], moving at ``left_u`` [m/s] (the velocity into
+        it is then taken relative to it)."""
+        return int(_put_back(x, z, u, w, movable, self.face_table(left_x, left_u),
+                             self.clearance))
 
     def polyline_distance(self, x, z):
         """Unsigned distance from the face polyline [m]."""
@@ -214,7 +218,8 @@ def build_flume(scene: Scene) -> Flume:
         run = 0.0 if scene.structure == "vertical" else z_top / math.tan(theta)
         vertices = [(0.0, z_left), (0.0, 0.0), (length, 0.0), (length + run, z_top)]
     return Flume(dr=dr, depth=d, x_toe=length, theta=theta, z_top=z_top, z_left=z_left,
-                 vertices=np.array(vertices, float), crest_x=crest_x)
+                 vertices=np.array(vertices, float), crest_x=crest_x,
+                 clearance=scene.face_clearance * dr)
 
 
 LATTICE_CLEARANCE = 0.03  # [dr] with solid_layout: lattice, fluid sites closer to a face are

@@ -25,7 +25,7 @@ KEYS = ["dr", "depth", "wave.amplitude", "wave.velocity", "wave.theory", "wave.t
         "snapshot_interval", "output_interval", "beta", "h_over_dr", "viscosity", "density",
         "gravity", "free_surface_gradient", "density_relaxation", "density_relaxation_time",
         "waterline_walls",
-        "velocity_filter", "solid_layout", "gradient_moment", "surface_pressure",
+        "velocity_filter", "solid_layout", "gradient_moment", "surface_pressure", "face_clearance",
         "perturbation.amplitude", "perturbation.seed", "ppe.solver",
         "ppe.rtol",
         "ppe.max_iter", "stop", "name", "wave", "ppe", "perturbation"]

@@ -93,22 +93,41 @@ def test_ten_seconds_of_still_water_hold_with_the_waterline_options(still_water_
 
 # --- 10 s of still water with the default scheme (issue 7: filtered) -------------------------
 
-@pytest.mark.slow
-def test_ten_seconds_of_disordered_still_water_hold_with_the_default_scheme():
-    # The three options hold the flat flume only on its perfect lattice: with every particle
-    # moved by +-0.1 dr at t = 0 they drift by 15 dr in 10 s (benchmarks/velocity_filter.txt,
-    # eps = 0), the growing modes that any disorder starts (README, "Why the slopes drift").
-    # The default scheme's velocity filter (eps = 0.1) damps them: measured 0.17 dr largest,
-    # 0.078 dr mean (mostly the noise relaxing onto the lattice), volume -0.02 %.
-    sc = scene(t_end=10.0, snapshots=[0.0], perturbation={"amplitude": 0.1, "seed": 1})
+def _ten_seconds(structure, **keys):
+    """10 s of still water at dr = 0.02 m: the flat flume from +-0.1 dr of noise (displacements
+    from t = 0), or the 1:1 slope from the lattice (from t = 1 s, once the water has settled
+    into the staircase at the face). Returns the displacements [dr], the volume change and the
+    bed pressure [rho g d], printed."""
+    if structure == "none":
+        sc = scene(t_end=10.0, snapshots=[0.0], perturbation={"amplitude": 0.1, "seed": 1}, **keys)
+        since = 0
+    else:
+        sc = scene(structure=structure, t_end=10.0, snapshots=[0.0, 1.0], **keys)
+        since = 1
     rec, state, flume = simulate(sc)
     assert rec.status == "completed"
-    disp, volume = _drift(rec, state)
-    print(f"\ndisordered still water, filter 0.1, 10 s: largest displacement {disp.max():.2f} dr, "
-          f"mean {disp.mean():.3f} dr, volume {volume:+.2%}")
-    # issue 7's bounds: 0.5 dr and 0.5 %
+    disp, volume = _drift(rec, state, since=since)
+    ratio = bed_pressure(state, flume)
+    print(f"\n{structure}, {keys or 'the default scheme'}, 10 s: largest displacement "
+          f"{disp.max():.2f} dr, mean {disp.mean():.3f} dr, volume {volume:+.2%}, bed pressure "
+          f"{ratio:.4f} rho g d")
+    return disp, volume, ratio
+
+
+@pytest.mark.slow
+def test_ten_seconds_of_disordered_still_water_hold_with_the_default_scheme():
+    # The waterline options hold the flat flume only on its perfect lattice: with every
+    # particle moved by +-0.1 dr at t = 0 they drift by 15 dr in 10 s
+    # (benchmarks/velocity_filter.txt, eps = 0), the growing modes that any disorder starts
+    # (README, "Why the slopes drift"). The default scheme's velocity filter (eps = 0.1) damps
+    # them, and Eq. 16 divided by its lattice moment with the pressure's zero at the water's
+    # edge reads the bed right: measured 0.17 dr largest, 0.077 dr mean (mostly the noise
+    # relaxing onto the lattice), volume -0.03 %, bed 1.009 (0.967 before the two keys).
+    disp, volume, ratio = _ten_seconds("none")
+    # issue 7's bounds: 0.5 dr, 0.5 % and 1 % of rho g d
     assert disp.max() < 0.5
     assert abs(volume) < 0.005
+    assert abs(ratio - 1.0) < 0.01
 
 
 @pytest.mark.slow
@@ -117,43 +136,24 @@ def test_ten_seconds_of_still_water_hold_against_a_one_to_one_slope_with_the_def
     # the face and the fluid lattice; the water falls into it in the first second and the bed
     # rows, stretched near the toe, relax for seconds after (1.6 dr from t = 1 s with the
     # filter, benchmarks/velocity_filter.txt). With the solid on the fluid lattice
-    # (solid_layout: lattice, the default scheme's) there is no gap: measured 0.37 dr largest
-    # and 0.015 dr mean from 1 s, volume -0.29 %; without the filter 19 dr
+    # (solid_layout: lattice, the default scheme's) there is no gap: measured 0.38 dr largest
+    # and 0.016 dr mean from 1 s, volume -0.31 %, bed 1.009; without the filter 19 dr
     # (benchmarks/velocity_filter_lattice.txt).
-    sc = scene(structure="1:1", t_end=10.0, snapshots=[0.0, 1.0])
-    rec, state, flume = simulate(sc)
-    assert rec.status == "completed"
-    disp, volume = _drift(rec, state, since=1)
-    print(f"\n1:1 slope, solid on the lattice, filter 0.1, 1-10 s: largest displacement "
-          f"{disp.max():.2f} dr, mean {disp.mean():.3f} dr, volume {volume:+.2%}")
-    # issue 7's bounds: 0.5 dr from t = 1 s and 0.5 %
+    disp, volume, ratio = _ten_seconds("1:1")
     assert disp.max() < 0.5
     assert abs(volume) < 0.005
+    assert abs(ratio - 1.0) < 0.01
 
 
-# --- 10 s of still water with the pressure options over the default scheme (issue 7) ---------
+# --- 10 s with the face clearance over the default scheme (issue 7) --------------------------
 
 @pytest.mark.slow
-@pytest.mark.parametrize("structure", ["none", "1:1"])
-def test_ten_seconds_of_still_water_hold_with_the_bed_pressure_right(structure):
-    # gradient_moment: lattice and surface_pressure: edge over the default scheme, the scenes
-    # of the two tests above (the flat flume from +-0.1 dr of noise, the 1:1 slope from the
-    # lattice with displacements from t = 1 s). Issue 7's three bounds: largest displacement
-    # 0.5 dr, volume 0.5 %, bed pressure 1 % of rho g d. Measured 0.17 dr, -0.03 %, 1.009 (flat)
-    # and 0.38 dr, -0.31 %, 1.009 (1:1); the default scheme reads its bed 0.967.
-    keys = {"gradient_moment": "lattice", "surface_pressure": "edge", "t_end": 10.0}
-    if structure == "none":
-        sc = scene(snapshots=[0.0], perturbation={"amplitude": 0.1, "seed": 1}, **keys)
-        since = 0
-    else:
-        sc = scene(structure="1:1", snapshots=[0.0, 1.0], **keys)
-        since = 1
-    rec, state, flume = simulate(sc)
-    assert rec.status == "completed"
-    disp, volume = _drift(rec, state, since=since)
-    ratio = bed_pressure(state, flume)
-    print(f"\n{structure}, the pressure options, 10 s: largest displacement {disp.max():.2f} dr, "
-          f"mean {disp.mean():.3f} dr, volume {volume:+.2%}, bed pressure {ratio:.4f} rho g d")
+def test_ten_seconds_of_still_water_hold_against_a_one_to_one_slope_with_the_face_clearance():
+    # face_clearance: 0.25 (tests/test_contact_line.py) over the default scheme, the 1:1 scene
+    # above, with issue 7's three bounds. Measured 0.25 dr largest and 0.022 dr mean from 1 s,
+    # volume -0.29 %, bed 1.009. (The flat flume's guard never fires, so there it changes
+    # nothing.)
+    disp, volume, ratio = _ten_seconds("1:1", face_clearance=0.25)
     assert disp.max() < 0.5
     assert abs(volume) < 0.005
     assert abs(ratio - 1.0) < 0.01
