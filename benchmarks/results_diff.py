@@ -40,7 +40,9 @@ def _at_rev(rev: str, name: str, tmp: Path) -> xr.Dataset | None:
 
 
 def _pct(new: float, old: float) -> str:
-    return f"{100 * (new / old - 1):+.1f}%" if np.isfinite(new) and np.isfinite(old) and old else "-"
+    if not (np.isfinite(new) and np.isfinite(old) and old):
+        return "-"
+    return f"{100 * (new / old - 1):+.1f}%"
 
 
 def _row(*cells) -> str:
@@ -241,7 +243,8 @@ def main(argv: list[str] | None = None) -> int:
             name, table = STUDIES[study]
             old, path = _at_rev(args.rev, name, Path(tmp)), Path(args.dir) / name
             if old is None or not path.exists():
-                print(f"## {name}: skipped ({'not at ' + args.rev if old is None else 'no ' + str(path)})\n")
+                why = f"not at {args.rev}" if old is None else f"no {path}"
+                print(f"## {name}: skipped ({why})\n")
                 continue
             new = xr.load_dataset(path)
             print(f"## {name}: before {_made(old)}, now {_made(new)}\n")
