@@ -25,8 +25,8 @@ import numpy as np
 import xarray as xr
 
 ROOT = Path(__file__).resolve().parents[1]
-FLAGS = ("monotone", "oscillatory", "divergent", "order out of range", "converged",
-         "too few runs")
+sys.path.insert(0, str(ROOT))
+from isph.convergence import FLAGS  # noqa: E402  (the runup_convergence files' flag meanings)
 
 
 def _at_rev(rev: str, name: str, tmp: Path) -> xr.Dataset | None:
@@ -111,7 +111,8 @@ def convergence(old: xr.Dataset, new: xr.Dataset) -> list[str]:
 def _estimate(ds: xr.Dataset, suffix: str = "") -> str:
     est = float(ds["runup_over_d_extrapolated" + suffix])
     band = float(ds["runup_over_d_uncertainty" + suffix])
-    return f"{est:.3f} +- {band:.3f} ({FLAGS[int(ds['convergence_flag' + suffix])]})"
+    flag = FLAGS[int(ds["convergence_flag" + suffix])].replace("_", " ")
+    return f"{est:.3f} +- {band:.3f} ({flag})"
 
 
 def runup_convergence(old: xr.Dataset, new: xr.Dataset) -> list[str]:
@@ -167,6 +168,11 @@ def runup_ensemble(old: xr.Dataset, new: xr.Dataset) -> list[str]:
     return lines
 
 
+def _pair(o, n, fmt) -> str:
+    """``fmt`` of the old and the new entry, "before / now"; "new" for an entry not there before."""
+    return (fmt(o) if o is not None else "new") + " / " + fmt(n)
+
+
 def tradeoff(old: xr.Dataset, new: xr.Dataset) -> list[str]:
     before = {str(name): i for i, name in enumerate(old.name.values)}
     lines = _header("run", "headline error, before / now", "crest E max, before / now",
@@ -181,12 +187,11 @@ def tradeoff(old: xr.Dataset, new: xr.Dataset) -> list[str]:
         o = old.isel(run=before[str(name)]) if str(name) in before else None
 
         def both(var: str, fmt=pct) -> str:
-            return (fmt(float(o[var])) if o is not None else "new") + " / " + fmt(float(n[var]))
+            return _pair(o, n, lambda ds: fmt(float(ds[var])))
 
         lines.append(_row(
             str(name), both("headline_error"), both("crest_error_max"),
-            both("runup_relative_error"),
-            (str(o.status.values) if o is not None else "new") + " / " + str(n.status.values),
+            both("runup_relative_error"), _pair(o, n, lambda ds: str(ds.status.values)),
             both("on_pareto_front", lambda v: "yes" if v else "no"),
             both("wall_time_s", lambda v: f"{v:.1f}")))
     lines += ["", "diverged: " + f"{int((old.status.values == 'diverged').sum())} of "
@@ -196,30 +201,31 @@ def tradeoff(old: xr.Dataset, new: xr.Dataset) -> list[str]:
 
 
 def stability(old: xr.Dataset, new: xr.Dataset) -> list[str]:
-    before = {str(name): i for i, name in enumerate(old.setting_name.values)}
+    settings = {str(name): i for i, name in enumerate(old.setting_name.values)}
     lines = _header("setting", "status, before / now", "t diverged or reached [s], before / now",
                     "volume change, before / now", "largest displacement, before / now",
                     "wall time [s], before / now")
+
+    def t(ds: xr.Dataset) -> str:
+        v = ds.t_divergence if str(ds.status.values) == "diverged" else ds.t_reached
+        return f"{float(v):.3g}"
+
     for i, name in enumerate(new.setting_name.values):
-        n, o = new.isel(setting=i), old.isel(setting=before.get(str(name), 0))
-
-        def t(ds: xr.Dataset) -> str:
-            v = ds.t_divergence if str(ds.status.values) == "diverged" else ds.t_reached
-            return f"{float(v):.3g}"
-
-        lines.append(_row(str(name), f"{o.status.values} / {n.status.values}",
-                          f"{t(o)} / {t(n)}",
-                          f"{100 * float(o.volume_change):+.2f}% / "
-                          f"{100 * float(n.volume_change):+.2f}%",
-                          f"{float(o.max_displacement):.3g} / {float(n.max_displacement):.3g}",
-                          f"{float(o.wall_time_s):.0f} / {float(n.wall_time_s):.0f}"))
+        n = new.isel(setting=i)
+        o = old.isel(setting=settings[str(name)]) if str(name) in settings else None
+        lines.append(_row(str(name), _pair(o, n, lambda ds: str(ds.status.values)),
+                          _pair(o, n, t),
+                          _pair(o, n, lambda ds: f"{100 * float(ds.volume_change):+.2f}%"),
+                          _pair(o, n, lambda ds: f"{float(ds.max_displacement):.3g}"),
+                          _pair(o, n, lambda ds: f"{float(ds.wall_time_s):.0f}")))
+    limits = {str(name): i for i, name in enumerate(old.limit_name.values)}
     lines += [""] + _header("limit", "largest stable dt [s], before / now",
                             "smallest unstable dt, before / now", "Courant at stable dt, now")
     for i, name in enumerate(new.limit_name.values):
-        n, o = new.isel(limit=i), old.isel(limit=i)
-        lines.append(_row(str(name), f"{float(o.limit_dt_stable):.4g} / "
-                          f"{float(n.limit_dt_stable):.4g}",
-                          f"{float(o.limit_dt_unstable):.4g} / {float(n.limit_dt_unstable):.4g}",
+        n = new.isel(limit=i)
+        o = old.isel(limit=limits[str(name)]) if str(name) in limits else None
+        lines.append(_row(str(name), _pair(o, n, lambda ds: f"{float(ds.limit_dt_stable):.4g}"),
+                          _pair(o, n, lambda ds: f"{float(ds.limit_dt_unstable):.4g}"),
                           f"{float(n.limit_courant_at_dt_stable):.3f}"))
     return lines
 
