@@ -288,6 +288,42 @@ def test_one_neighbour_list_per_step_equals_two(monkeypatch):
     assert np.abs(one.p - two.p).max() <= 1e-6 * np.abs(two.p).max()
 
 
+def test_a_flung_particle_does_not_widen_every_list(monkeypatch):
+    """One fluid particle at 14 m/s (a Courant number of 1.4, a run blowing up): the skin is
+    capped at one support, so the step's list is found within two supports (without the cap
+    within 2h + 2.2 |u| dt, 2.3 supports here, and the list's pairs grow with its square; at
+    dr = 0.0025 m and dt = 0.001 s the same particle asks for 6 supports), the flung
+    particle outruns it and the list is found again at r*; the step is the one an uncapped
+    list gives, to rounding."""
+    import copy
+
+    from isph import step
+
+    sc = scene_from_dict({"dr": 0.02, "depth": 0.2, "wave": {"amplitude": 0.06},
+                          "structure": "none", "t_end": 0.1, "dt": 0.002})
+    capped, flume = build_particles(sc)
+    fluid = np.flatnonzero(capped.kind == step.FLUID)
+    capped.u[fluid[fluid.size // 2]] = 14.0
+    wide = copy.deepcopy(capped)
+    c = constants_for(sc, capped.mass)
+    radius = step.SUPPORT * c.h
+    asked = []
+    real_list = step.neighbour_list
+    monkeypatch.setattr(step, "neighbour_list",
+                        lambda x, z, r, dr=None: asked.append(r) or real_list(x, z, r, dr))
+    w1, w2 = step.Workspace(), step.Workspace()
+    step.advance(capped, c, 0.002, flume, w1)
+    assert max(asked) <= 2.0 * radius * (1 + 1e-12) and w1.n_rebuilt == 1
+    asked.clear()
+    monkeypatch.setattr(step, "SKIN_CAP", np.inf)
+    step.advance(wide, c, 0.002, flume, w2)
+    assert max(asked) > 2.2 * radius and w2.n_rebuilt == 0
+    scale = np.abs(wide.x).max()
+    assert np.abs(capped.x - wide.x).max() <= 1e-9 * scale
+    assert np.abs(capped.z - wide.z).max() <= 1e-9 * scale
+    assert np.abs(capped.p - wide.p).max() <= 1e-6 * np.abs(wide.p).max()
+
+
 def test_extrapolated_waterline_walls_continue_a_hydrostatic_field():
     """``waterline_walls: extrapolated``: the rows of the wet wall particles at the waterline
     are Adami's extrapolation, sum_f W_wf (P_w - P_f) = rho g sum_f W_wf (z_f - z_w), so the
