@@ -25,6 +25,7 @@ WATERLINE_WALLS = ("ppe", "extrapolated")
 SOLID_LAYOUTS = ("lines", "lattice")
 GRADIENT_MOMENTS = ("none", "lattice")
 SURFACE_PRESSURES = ("particles", "edge")
+WATERLINE_SUCTIONS = ("kept", "clipped_on_slopes")
 STOPS = ("t_end", "receded")
 
 # The scheme presets: the defaults of the scheme options, by scene key `scheme`. "paper" is
@@ -38,11 +39,12 @@ SCHEMES = {
     "filtered": {"free_surface_gradient": "corrected", "density_relaxation": 0.0,
                  "density_relaxation_time": 0.01, "waterline_walls": "extrapolated",
                  "solid_layout": "lattice", "velocity_filter": 0.1, "gradient_moment": "lattice",
-                 "surface_pressure": "edge", "face_clearance": 0.0},
+                 "surface_pressure": "edge", "face_clearance": 0.0,
+                 "waterline_suction": "clipped_on_slopes"},
     "paper": {"free_surface_gradient": "doubled", "density_relaxation": 0.0,
               "density_relaxation_time": 0.0, "waterline_walls": "ppe", "solid_layout": "lines",
               "velocity_filter": 0.0, "gradient_moment": "none", "surface_pressure": "particles",
-              "face_clearance": 0.0},
+              "face_clearance": 0.0, "waterline_suction": "kept"},
 }
 DEFAULT_SCHEME = "filtered"
 
@@ -114,7 +116,7 @@ KEYS = {
     "density": ("kg/m3", "0 < density <= 1e5", 1000.0, "reference density rho0"),
     "gravity": ("m/s2", "0 < gravity <= 100", 9.81, "gravitational acceleration g"),
     "scheme": ("-", " | ".join(SCHEMES), DEFAULT_SCHEME,
-               "the defaults of the nine keys below: filtered (this project's scheme: "
+               "the defaults of the ten keys below: filtered (this project's scheme: "
                f"{_preset_text('filtered')}; README, \"The scheme\") or paper (Memarzadeh & "
                f"Hejazi 2012: {_preset_text('paper')}); a key given itself overrides its preset"),
     "free_surface_gradient": ("-", "doubled | corrected",
@@ -161,6 +163,14 @@ KEYS = {
                        "the no-penetration guard (not the paper's) puts a fluid particle that "
                        "crossed a solid face back this many spacings in front of it (0: onto "
                        "the face; README, \"The contact line at dr = 0.01 m\")"),
+    "waterline_suction": ("-", " | ".join(WATERLINE_SUCTIONS),
+                          SCHEMES[DEFAULT_SCHEME]["waterline_suction"],
+                          "with waterline_walls: extrapolated, a wall particle of an inclined "
+                          "structure face whose extrapolated pressure is below the surface's "
+                          "keeps that suction (kept, the paper's) or is held at the surface's "
+                          "pressure (clipped_on_slopes, not the paper's: the water's corner "
+                          "otherwise swings along the face; end walls and vertical walls keep "
+                          "it; README, \"The contact line's suction\")"),
     "perturbation.amplitude": ("-", "0 <= amplitude <= 0.1", 0.0,
                                "initial fluid positions moved by independent uniform noise of "
                                "+-amplitude dr in x and z (a member of an ensemble, not the "
@@ -215,6 +225,7 @@ class Scene:
     gradient_moment: str = SCHEMES[DEFAULT_SCHEME]["gradient_moment"]
     surface_pressure: str = SCHEMES[DEFAULT_SCHEME]["surface_pressure"]
     face_clearance: float = SCHEMES[DEFAULT_SCHEME]["face_clearance"]
+    waterline_suction: str = SCHEMES[DEFAULT_SCHEME]["waterline_suction"]
     perturbation: float = 0.0
     perturbation_seed: int = 0
     ppe_solver: str = "amg"
@@ -235,7 +246,7 @@ class Scene:
                                  "free_surface_gradient", "density_relaxation",
                                  "density_relaxation_time", "waterline_walls", "solid_layout",
                                  "velocity_filter", "gradient_moment", "surface_pressure",
-                                 "face_clearance", "name")}
+                                 "face_clearance", "waterline_suction", "name")}
         out["snapshots"] = list(d["snapshots"])
         out["snapshot_interval"] = d["snapshot_interval"]
         out["stop"] = d["stop"]
@@ -450,6 +461,9 @@ def scene_from_dict(raw: dict) -> Scene:
     face_clearance = _number("face_clearance",
                              raw.get("face_clearance", preset["face_clearance"]),
                              KEYS["face_clearance"][1], lo=0, hi=0.5)
+    waterline_suction = _choice("waterline_suction",
+                                raw.get("waterline_suction", preset["waterline_suction"]),
+                                WATERLINE_SUCTIONS)
     noise = _section(raw, "perturbation", ("amplitude", "seed"))
     perturbation = _number("perturbation.amplitude", noise.get("amplitude", 0.0),
                            KEYS["perturbation.amplitude"][1], lo=0, hi=0.1)
@@ -478,6 +492,7 @@ def scene_from_dict(raw: dict) -> Scene:
                  velocity_filter=velocity_filter_eps,
                  solid_layout=solid_layout, gradient_moment=gradient_moment,
                  surface_pressure=surface_pressure, face_clearance=face_clearance,
+                 waterline_suction=waterline_suction,
                  perturbation=perturbation,
                  perturbation_seed=seed, ppe_solver=solver,
                  ppe_rtol=rtol, ppe_max_iter=max_iter, name=name)

@@ -70,6 +70,7 @@ def constants_for(scene: Scene, mass: float) -> Constants:
                      density_relaxation=scene.density_relaxation,
                      density_relaxation_time=scene.density_relaxation_time,
                      extrapolated_waterline_walls=scene.waterline_walls == "extrapolated",
+                     clip_suction_on_slopes=scene.waterline_suction == "clipped_on_slopes",
                      velocity_filter=scene.velocity_filter,
                      gradient_scale=(1.0 / lattice_moment(scene.h_over_dr)
                                      if scene.gradient_moment == "lattice" else 1.0),

@@ -26,6 +26,7 @@ KEYS = ["dr", "depth", "wave.amplitude", "wave.velocity", "wave.theory", "wave.t
         "gravity", "free_surface_gradient", "density_relaxation", "density_relaxation_time",
         "waterline_walls",
         "velocity_filter", "solid_layout", "gradient_moment", "surface_pressure", "face_clearance",
+        "waterline_suction",
         "perturbation.amplitude", "perturbation.seed", "ppe.solver",
         "ppe.rtol",
         "ppe.max_iter", "stop", "name", "wave", "ppe", "perturbation"]

@@ -54,6 +54,8 @@ def with_(**changes):
     (with_(surface_pressure="surface"), ["'surface_pressure'", "'surface'", "particles, edge"]),
     (with_(face_clearance=0.75), ["'face_clearance'", "0.75", "0 <= face_clearance <= 0.5"]),
     (with_(face_clearance="quarter"), ["'face_clearance'", "'quarter'", "a number"]),
+    (with_(waterline_suction="clipped"), ["'waterline_suction'", "'clipped'",
+                                          "kept, clipped_on_slopes"]),
     (with_(scheme="stabilised"), ["'scheme'", "'stabilised'", "filtered, paper"]),
     (with_(scheme="paper", velocity_filter=2.0), ["'velocity_filter'", "2.0"]),
     (with_(velocity_filter=1.5), ["'velocity_filter'", "1.5", "0 <= velocity_filter <= 1"]),
@@ -115,18 +117,19 @@ def test_far_too_large_dt_diverges_with_a_readable_file(tmp_path):
     assert not list(tmp_path.glob("*.part"))
 
 
-def test_scheme_presets_the_nine_options_and_a_given_key_overrides_its_preset():
+def test_scheme_presets_the_ten_options_and_a_given_key_overrides_its_preset():
     options = ("free_surface_gradient", "density_relaxation", "density_relaxation_time",
                "waterline_walls", "solid_layout", "velocity_filter", "gradient_moment",
-               "surface_pressure", "face_clearance")
+               "surface_pressure", "face_clearance", "waterline_suction")
     default, paper = scene_from_dict(GOOD), scene_from_dict(with_(scheme="paper"))
     assert [getattr(default, k) for k in options] == ["corrected", 0.0, 0.01, "extrapolated",
-                                                      "lattice", 0.1, "lattice", "edge", 0.0]
+                                                      "lattice", 0.1, "lattice", "edge", 0.0,
+                                                      "clipped_on_slopes"]
     assert [getattr(paper, k) for k in options] == ["doubled", 0.0, 0.0, "ppe", "lines", 0.0,
-                                                    "none", "particles", 0.0]
+                                                    "none", "particles", 0.0, "kept"]
     mixed = scene_from_dict(with_(scheme="paper", velocity_filter=0.2))
     assert [getattr(mixed, k) for k in options] == ["doubled", 0.0, 0.0, "ppe", "lines", 0.2,
-                                                    "none", "particles", 0.0]
+                                                    "none", "particles", 0.0, "kept"]
     # the relaxation is one option in two forms: the form given replaces the preset's
     per_step = scene_from_dict(with_(density_relaxation=0.2))
     assert (per_step.density_relaxation, per_step.density_relaxation_time) == (0.2, 0.0)
@@ -143,7 +146,8 @@ def test_scheme_presets_the_nine_options_and_a_given_key_overrides_its_preset():
         assert scene_from_dict({**d, "scheme": "paper"}) == sc
     explicit = with_(free_surface_gradient="doubled", density_relaxation=0.0,
                      density_relaxation_time=0.0, waterline_walls="ppe", solid_layout="lines",
-                     velocity_filter=0.0, gradient_moment="none", surface_pressure="particles")
+                     velocity_filter=0.0, gradient_moment="none", surface_pressure="particles",
+                     waterline_suction="kept")
     assert scene_from_dict(explicit) == paper
     # a scene file written before the time scale (its five options, alpha 0.01 per step)
     # reads back as that scene, not with the time scale added to it

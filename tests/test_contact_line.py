@@ -7,7 +7,11 @@ the face at nearly every step (3690 of 4000 at dr = 0.01 m over 2 s). Sitting on
 half a spacing from the wall particles' centres, it oscillates along it with the water's
 corner (about 0.3 s, +-1.5 mm, not decaying), and the run-up gauge leaves 0.1 dr.
 ``face_clearance: 0.25`` puts a particle that crossed a face back a quarter spacing in front
-of it instead (README, "The contact line at dr = 0.01 m").
+of it instead (README, "The contact line at dr = 0.01 m"). On 8:1 that is not enough: the
+waterline walls' extrapolated pressure, below the surface's, pulls the corner into the face.
+``waterline_suction: clipped_on_slopes``, the default since the twenty-first session, holds
+an inclined face's waterline walls at the surface's pressure instead, and every structure's
+gauge stays inside 0.1 dr at both spacings (README, "The contact line's suction").
 """
 import functools
 
@@ -15,7 +19,10 @@ import numpy as np
 import pytest
 
 import isph
-from isph.scenes import build_flume
+from isph import step
+from isph.operators import WALL
+from isph.scenes import build_flume, build_particles
+from isph.simulation import constants_for
 
 from conftest import scene
 
@@ -61,31 +68,90 @@ def _two_seconds(structure, dr, **keys):
     return runup, kept
 
 
+def test_the_suction_is_a_scene_key_and_clipped_only_on_inclined_faces():
+    assert scene().waterline_suction == "clipped_on_slopes"
+    assert scene(scheme="paper").waterline_suction == "kept"
+    with pytest.raises(isph.SceneError, match="waterline_suction.*kept, clipped_on_slopes"):
+        scene(waterline_suction="clipped")
+    for structure, inclined in (("1:1", True), ("8:1", True), ("vertical", False),
+                                ("none", False)):
+        state, flume = build_particles(scene(structure=structure))
+        on = step.on_inclined_face(state.x, state.z, flume)
+        walls = state.kind == WALL
+        if not inclined:
+            assert not on.any()
+            continue
+        # the structure's wall particles and no end wall or bed particle far from the toe
+        face = flume.half_planes()[-1]
+        (px, pz), (nx, nz) = face
+        d_face = nx * (state.x - px) + nz * (state.z - pz)
+        assert np.all((d_face[walls & on] < 0) & (d_face[walls & on] > -flume.dr))
+        assert not on[walls & (state.x < 0.5 * flume.x_toe)].any()
+    # the clip: marked walls below the surface's pressure and their dummies go to 0, nothing
+    # else moves
+    pressure = np.array([-50.0, 20.0, -10.0, -30.0, -5.0])
+    parent = np.array([0, 1, 2, 0, 2])          # 3 and 4 are dummies of walls 0 and 2
+    marked = np.array([True, True, False, False, False])
+    assert step.clipped_suction(pressure, marked, parent) == 2
+    assert pressure.tolist() == [0.0, 20.0, -10.0, 0.0, -5.0]
+
+
+@pytest.mark.parametrize("structure", ["vertical", "none"])
+def test_the_clip_changes_nothing_without_an_inclined_face(structure):
+    # 40 steps of the solitary wave (a/d = 0.3) against a vertical wall, and in the flat flume:
+    # bit for bit the same with the suction kept, so no study run there moved when the clip
+    # became the default
+    states = []
+    for suction in ("kept", "clipped_on_slopes"):
+        sc = scene(structure=structure, wave={"amplitude": 0.06}, waterline_suction=suction)
+        state, flume = build_particles(sc)
+        c = constants_for(sc, state.mass)
+        work = step.Workspace()
+        for k in range(40):
+            step.advance(state, c, 0.002, flume, work, 0.002 * k)
+        states.append(state)
+    kept, clipped = states
+    for name in ("x", "z", "u", "w", "p"):
+        assert np.array_equal(getattr(kept, name), getattr(clipped, name)), name
+
+
+def test_the_clip_acts_at_a_slope():
+    # the same 40 steps against the 1:1 slope from still water: the clip holds waterline walls
+    # that the solve left below the surface's pressure, so the states differ
+    states = []
+    for suction in ("kept", "clipped_on_slopes"):
+        sc = scene(structure="1:1", waterline_suction=suction)
+        state, flume = build_particles(sc)
+        c = constants_for(sc, state.mass)
+        work = step.Workspace()
+        for k in range(40):
+            step.advance(state, c, 0.002, flume, work, 0.002 * k)
+        states.append(state)
+    kept, clipped = states
+    assert not np.array_equal(kept.x, clipped.x)
+    face = (kept.kind == WALL) & step.on_inclined_face(kept.x, kept.z, flume)
+    assert kept.p[face].min() < 0.0 <= clipped.p[face].min()
+
+
 @pytest.mark.slow
-def test_still_water_gauge_within_a_tenth_of_a_spacing_on_1_to_1_at_dr_0_01_with_the_clearance():
-    # Issue 7's gauge bound at its finer spacing, every output (0.01 s) of 2 s, where the
-    # default leaves it most (-0.153 to +0.137 dr). With face_clearance: 0.25 measured -0.093
-    # to +0.057 dr (benchmarks/still_water_gauge_clearance.txt; there 2:1 reads up to +0.101
-    # and 8:1 is as without it).
-    runup, _ = _two_seconds("1:1", 0.01, face_clearance=0.25)
+@pytest.mark.parametrize("structure", ["1:1", "8:1"])
+def test_still_water_gauge_within_a_tenth_of_a_spacing_at_dr_0_01(structure):
+    # Issue 7's gauge bound at its finer spacing, every output (0.01 s) of 2 s, on the two
+    # faces that left it with the suction kept (1:1 -0.153 to +0.137 dr, 8:1 -0.130 dr).
+    # Measured with the default's clip: 1:1 -0.080 to +0.069 dr, 8:1 -0.029 to +0.002 dr
+    # (benchmarks/still_water_gauge_suction.txt, all five structures at both spacings).
+    runup, _ = _two_seconds(structure, 0.01)
     assert np.abs(runup).max() < 0.1
 
 
 @pytest.mark.slow
-def test_the_1_to_1_corner_rides_the_face_without_the_clearance():
-    # The default (the particle put back onto the face): the guard fires at nearly every step
-    # and the gauge leaves the band; a quarter spacing in front, it fires a few dozen times
-    # (25 of 4000 steps) and the particle stays off the face.
-    runup, kept = _two_seconds("1:1", 0.01)
-    _, kept_clear = _two_seconds("1:1", 0.01, face_clearance=0.25)
-    assert np.abs(runup).max() > 0.1
-    assert kept > 3000 and kept_clear < 200
-
-
-@pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="at dr = 0.01 m the 8:1 gauge leaves 0.1 dr for 5 "
-                   "outputs between 0.77 and 1.74 s (-0.130 dr), with or without the "
-                   "clearance (issue 7, README \"The contact line at dr = 0.01 m\")")
-def test_still_water_gauge_within_a_tenth_of_a_spacing_on_8_to_1_at_dr_0_01():
-    runup, _ = _two_seconds("8:1", 0.01)
-    assert np.abs(runup).max() < 0.1
+def test_the_1_to_1_corner_rides_the_face_with_the_suction_kept_and_the_clearance_lifts_it():
+    # The diagnosis, with the suction kept (the default until the twenty-first session): the
+    # guard puts the corner particle back onto the face at nearly every step and the gauge
+    # leaves the band; a quarter spacing in front (face_clearance: 0.25), the guard fires a
+    # few dozen times (25 of 4000 steps) and the gauge reads -0.093 to +0.057 dr.
+    runup, kept = _two_seconds("1:1", 0.01, waterline_suction="kept")
+    runup_clear, kept_clear = _two_seconds("1:1", 0.01, waterline_suction="kept",
+                                           face_clearance=0.25)
+    assert np.abs(runup).max() > 0.1 and kept > 3000
+    assert np.abs(runup_clear).max() < 0.1 and kept_clear < 200

@@ -211,24 +211,29 @@ def test_still_water_runup_within_a_tenth_of_a_spacing_with_the_default_scheme(s
     # Issue 7's gauge bound with the default scheme (`scheme: filtered`: the corrected surface
     # gradient, density relaxation on 0.01 s, the waterline walls extrapolated, the velocity
     # filter at 0.1, the solid on the fluid lattice, Eq. 16 divided by its lattice moment and
-    # the pressure's zero at the water's edge; README, "The scheme"). Every output (0.01 s) of
-    # 2 s at dr = 0.02 m; measured -0.090 to +0.079 dr on 1:1, -0.068 to +0.045 on 2:1, -0.089
-    # to +0.066 on 4:1, -0.026 to +0.003 on 8:1 and -0.022 to +0.006 dr at the vertical wall.
-    # Without the lattice moment the 4:1 contact line shuffles (-0.16 to +0.10 dr; below); on
-    # lines the slopes read down to -0.28 to -0.39 dr, the water settling into the staircase.
+    # the pressure's zero at the water's edge, no suction at a slope's waterline walls; README,
+    # "The scheme"). Every output (0.01 s) of 2 s at dr = 0.02 m; measured -0.071 to +0.082 dr
+    # on 1:1, -0.032 to +0.030 on 2:1, -0.023 to +0.002 on 4:1, -0.063 to +0.013 on 8:1 and
+    # -0.022 to +0.006 dr at the vertical wall (benchmarks/still_water_gauge_suction.txt; at
+    # dr = 0.01 m tests/test_contact_line.py). With the suction kept and without the lattice
+    # moment the 4:1 contact line shuffles (-0.16 to +0.10 dr; below); on lines the slopes read
+    # down to -0.28 to -0.39 dr, the water settling into the staircase.
     sc, runup = _two_seconds_of_still_water(structure, "the default scheme")
     assert (sc.free_surface_gradient, sc.density_relaxation_time, sc.waterline_walls,
-            sc.velocity_filter, sc.solid_layout, sc.gradient_moment) == (
-                "corrected", 0.01, "extrapolated", 0.1, "lattice", "lattice")
+            sc.velocity_filter, sc.solid_layout, sc.gradient_moment, sc.waterline_suction) == (
+                "corrected", 0.01, "extrapolated", 0.1, "lattice", "lattice", "clipped_on_slopes")
     assert np.abs(runup).max() < 0.1
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="without Eq. 16's lattice moment the 4:1 contact line "
-                   "shuffles (-0.16 to +0.10 dr over 2 s; issue 7)")
+@pytest.mark.xfail(strict=True, reason="with the suction kept and without Eq. 16's lattice "
+                   "moment the 4:1 contact line shuffles (-0.16 to +0.10 dr over 2 s; issue 7)")
 def test_the_4_to_1_contact_line_shuffles_without_the_lattice_moment():
     # What the moment fixes: the same 2 s on 4:1 with gradient_moment: none (the default
-    # until the twentieth session), where the hydrostatic slope is rho g / M, 0.9 % steep.
+    # until the twentieth session), where the hydrostatic slope is rho g / M, 0.9 % steep, and
+    # the suction kept (the default until the twenty-first; with the clip this reads -0.023 to
+    # +0.002 dr without the moment too).
     _, runup = _two_seconds_of_still_water("4:1", "without the lattice moment",
-                                           gradient_moment="none", surface_pressure="particles")
+                                           gradient_moment="none", surface_pressure="particles",
+                                           waterline_suction="kept")
     assert np.abs(runup).max() < 0.1

@@ -136,9 +136,9 @@ def test_ten_seconds_of_still_water_hold_against_a_one_to_one_slope_with_the_def
     # the face and the fluid lattice; the water falls into it in the first second and the bed
     # rows, stretched near the toe, relax for seconds after (1.6 dr from t = 1 s with the
     # filter, benchmarks/velocity_filter.txt). With the solid on the fluid lattice
-    # (solid_layout: lattice, the default scheme's) there is no gap: measured 0.38 dr largest
-    # and 0.016 dr mean from 1 s, volume -0.31 %, bed 1.009; without the filter 19 dr
-    # (benchmarks/velocity_filter_lattice.txt).
+    # (solid_layout: lattice, the default scheme's) there is no gap: measured 0.37 dr largest
+    # and 0.016 dr mean from 1 s, volume -0.31 %, bed 1.009 (0.38 dr with the waterline walls'
+    # suction kept); without the filter 19 dr (benchmarks/velocity_filter_lattice.txt).
     disp, volume, ratio = _ten_seconds("1:1")
     assert disp.max() < 0.5
     assert abs(volume) < 0.005
@@ -149,11 +149,11 @@ def test_ten_seconds_of_still_water_hold_against_a_one_to_one_slope_with_the_def
 
 @pytest.mark.slow
 def test_ten_seconds_of_still_water_hold_against_a_one_to_one_slope_with_the_face_clearance():
-    # face_clearance: 0.25 (tests/test_contact_line.py) over the default scheme, the 1:1 scene
-    # above, with issue 7's three bounds. Measured 0.25 dr largest and 0.022 dr mean from 1 s,
-    # volume -0.29 %, bed 1.009. (The flat flume's guard never fires, so there it changes
-    # nothing.)
-    disp, volume, ratio = _ten_seconds("1:1", face_clearance=0.25)
+    # face_clearance: 0.25 (tests/test_contact_line.py) over the default scheme with the
+    # suction kept (the default until the twenty-first session), the 1:1 scene above, with
+    # issue 7's three bounds. Measured 0.25 dr largest and 0.022 dr mean from 1 s, volume
+    # -0.29 %, bed 1.009. (The flat flume's guard never fires, so there it changes nothing.)
+    disp, volume, ratio = _ten_seconds("1:1", face_clearance=0.25, waterline_suction="kept")
     assert disp.max() < 0.5
     assert abs(volume) < 0.005
     assert abs(ratio - 1.0) < 0.01
