@@ -58,8 +58,9 @@ def _two_seconds(structure, dr, **keys):
     """The gauge's run-up [dr] over every output of 2 s of still water (d = 0.2 m, dt / dr =
     0.05 s/m, from the lattice) and the number of steps at which the guard put a particle
     back."""
+    # two threads: the same bits as one (tests/test_determinism.py), in about 0.6 of the time
     ds = isph.run_scene(scene(structure=structure, dr=dr, depth=0.2, t_end=2.0, dt=0.05 * dr,
-                              **keys), threads=1)
+                              **keys), threads=2)
     assert ds.attrs["status"] == "completed", ds.attrs["status_reason"]
     runup = ds["runup"].values / dr
     kept = int(np.count_nonzero(ds["n_kept_inside"].values))
@@ -134,12 +135,13 @@ def test_the_clip_acts_at_a_slope():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("structure", ["1:1", "8:1"])
+@pytest.mark.parametrize("structure", ["1:1", "2:1", "4:1", "8:1", "vertical"])
 def test_still_water_gauge_within_a_tenth_of_a_spacing_at_dr_0_01(structure):
-    # Issue 7's gauge bound at its finer spacing, every output (0.01 s) of 2 s, on the two
-    # faces that left it with the suction kept (1:1 -0.153 to +0.137 dr, 8:1 -0.130 dr).
-    # Measured with the default's clip: 1:1 -0.080 to +0.069 dr, 8:1 -0.029 to +0.002 dr
-    # (benchmarks/still_water_gauge_suction.txt, all five structures at both spacings).
+    # Issue 7's gauge bound at its finer spacing, every output (0.01 s) of 2 s, on each
+    # structure (tests/test_gauges.py: dr = 0.02 m). With the suction kept 1:1 (-0.153 to
+    # +0.137 dr) and 8:1 (-0.130 dr) left it. Measured with the default's clip: 1:1 -0.080 to
+    # +0.069 dr, 2:1 -0.036 to +0.012, 4:1 -0.063 to +0.025, 8:1 -0.029 to +0.002, vertical
+    # -0.026 to +0.006 dr (benchmarks/still_water_gauge_suction.txt).
     runup, _ = _two_seconds(structure, 0.01)
     assert np.abs(runup).max() < 0.1
 
