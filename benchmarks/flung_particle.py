@@ -1,6 +1,6 @@
 """One fluid particle flung at 14 m/s in the stability study's propagation scene: the step's
-memory and time with the neighbour list's skin capped at one support (isph.step.SKIN_CAP, the
-library's) and without the cap.
+memory and time with the neighbour list's skin capped at one support (isph.step.SKIN_CAP = 1)
+and without the cap (inf, the library's until a regeneration turns the cap on).
 
 A run that blows up has such a particle for a step or two before a check stops it. Without
 the cap its speed sets every particle's skin, 2.2 |u| dt: at dr = 0.0025 m and dt = 0.001 s a
@@ -76,7 +76,7 @@ def main(argv=None):
             "before the flung step [MiB] | after it [MiB] | the flung step [s] |",
             "| ---: | ---: | :--- | ---: | ---: | ---: | ---: | ---: |"]
     for dr in args.dr:
-        for label, cap in (("capped (the library's)", 1.0), ("uncapped", float("inf"))):
+        for label, cap in (("capped at one support", 1.0), ("uncapped", float("inf"))):
             r = run_case(dr, cap)
             rows.append(f"| {dr:g} | {r['n']} | {label} | {r['supports']:.2f} | {r['lists']} | "
                         f"{r['before']:.0f} | {r['after']:.0f} | {r['seconds']:.2f} |")

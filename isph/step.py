@@ -76,7 +76,11 @@ from .scenes import Flume, Particles
 
 
 SKIN_SAFETY = 1.1  # margin on the skin of the step's neighbour list
-SKIN_CAP = 1.0     # the largest skin, in kernel supports 2h (at h = 1.2 dr: |u| dt > 1.09 dr)
+# The largest skin, in kernel supports 2h. 1.0 caps it once |u| dt > 1.09 dr (at h = 1.2 dr):
+# measured in benchmarks/flung_particle.py, it holds a flung particle's step to 698 MiB instead
+# of 3202 at dr = 0.0025 m. Off (inf) until a regeneration of every study turns it on: it can
+# move the bits of a run with such a particle, and the committed results were made without it.
+SKIN_CAP = math.inf
 
 
 @dataclass(frozen=True)
@@ -302,10 +306,10 @@ def advance(state: Particles, c: Constants, dt: float, flume: Flume,
     #    largest of those: with skin = that bound the list holds every pair within 2h at r*
     #    too. The kernel and its gradient are zero beyond 2h, so the extra pairs add exact
     #    zeros to every sum. Should u* outrun the bound (a strong viscous kick), the list is
-    #    found again at r*. The skin is at most SKIN_CAP supports: one particle flung at a
-    #    Courant number above one (a run blowing up) would otherwise widen every particle's
-    #    list, its time and memory by the square of the skin; past the cap it moves further
-    #    than the skin allows and the list is found again at r*.
+    #    found again at r*. The skin is at most SKIN_CAP supports (off for now): one particle
+    #    flung at a Courant number above one (a run blowing up) otherwise widens every
+    #    particle's list, its time and memory by the square of the skin; past the cap it moves
+    #    further than the skin allows and the list is found again at r*.
     speed = largest_fluid_speed(u, w, fluid) + c.gravity * dt
     skin = min(2.0 * SKIN_SAFETY * speed * dt, SKIN_CAP * radius)
     start, index = neighbour_list(x, z, radius + skin, c.dr)

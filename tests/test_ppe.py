@@ -289,8 +289,8 @@ def test_one_neighbour_list_per_step_equals_two(monkeypatch):
 
 
 def test_a_flung_particle_does_not_widen_every_list(monkeypatch):
-    """One fluid particle at 14 m/s (a Courant number of 1.4, a run blowing up): the skin is
-    capped at one support, so the step's list is found within two supports (without the cap
+    """One fluid particle at 14 m/s (a Courant number of 1.4, a run blowing up): with the skin
+    capped at one support (SKIN_CAP = 1, measured; the library's is off until a regeneration), the step's list is found within two supports (without the cap
     within 2h + 2.2 |u| dt, 2.3 supports here, and the list's pairs grow with its square; at
     dr = 0.0025 m and dt = 0.001 s the same particle asks for 6 supports), the flung
     particle outruns it and the list is found again at r*; the step is the one an uncapped
@@ -312,6 +312,7 @@ def test_a_flung_particle_does_not_widen_every_list(monkeypatch):
     monkeypatch.setattr(step, "neighbour_list",
                         lambda x, z, r, dr=None: asked.append(r) or real_list(x, z, r, dr))
     w1, w2 = step.Workspace(), step.Workspace()
+    monkeypatch.setattr(step, "SKIN_CAP", 1.0)
     step.advance(capped, c, 0.002, flume, w1)
     assert max(asked) <= 2.0 * radius * (1 + 1e-12) and w1.n_rebuilt == 1
     asked.clear()
