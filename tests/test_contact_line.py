@@ -97,21 +97,27 @@ def test_the_suction_is_a_scene_key_and_clipped_only_on_inclined_faces():
     assert pressure.tolist() == [0.0, 20.0, -10.0, 0.0, -5.0]
 
 
-@pytest.mark.parametrize("structure", ["vertical", "none"])
-def test_the_clip_changes_nothing_without_an_inclined_face(structure):
-    # 40 steps of the solitary wave (a/d = 0.3) against a vertical wall, and in the flat flume:
-    # bit for bit the same with the suction kept, so no study run there moved when the clip
-    # became the default
+def _forty_steps_both_ways(**keys):
+    """The states after 40 steps of 0.002 s of ``scene(**keys)`` with the suction kept and
+    clipped on slopes, and the flume."""
     states = []
     for suction in ("kept", "clipped_on_slopes"):
-        sc = scene(structure=structure, wave={"amplitude": 0.06}, waterline_suction=suction)
+        sc = scene(waterline_suction=suction, **keys)
         state, flume = build_particles(sc)
         c = constants_for(sc, state.mass)
         work = step.Workspace()
         for k in range(40):
             step.advance(state, c, 0.002, flume, work, 0.002 * k)
         states.append(state)
-    kept, clipped = states
+    return states[0], states[1], flume
+
+
+@pytest.mark.parametrize("structure", ["vertical", "none"])
+def test_the_clip_changes_nothing_without_an_inclined_face(structure):
+    # 40 steps of the solitary wave (a/d = 0.3) against a vertical wall, and in the flat flume:
+    # bit for bit the same with the suction kept, so no study run there moved when the clip
+    # became the default
+    kept, clipped, _ = _forty_steps_both_ways(structure=structure, wave={"amplitude": 0.06})
     for name in ("x", "z", "u", "w", "p"):
         assert np.array_equal(getattr(kept, name), getattr(clipped, name)), name
 
@@ -119,16 +125,7 @@ def test_the_clip_changes_nothing_without_an_inclined_face(structure):
 def test_the_clip_acts_at_a_slope():
     # the same 40 steps against the 1:1 slope from still water: the clip holds waterline walls
     # that the solve left below the surface's pressure, so the states differ
-    states = []
-    for suction in ("kept", "clipped_on_slopes"):
-        sc = scene(structure="1:1", waterline_suction=suction)
-        state, flume = build_particles(sc)
-        c = constants_for(sc, state.mass)
-        work = step.Workspace()
-        for k in range(40):
-            step.advance(state, c, 0.002, flume, work, 0.002 * k)
-        states.append(state)
-    kept, clipped = states
+    kept, clipped, flume = _forty_steps_both_ways(structure="1:1")
     assert not np.array_equal(kept.x, clipped.x)
     face = (kept.kind == WALL) & step.on_inclined_face(kept.x, kept.z, flume)
     assert kept.p[face].min() < 0.0 <= clipped.p[face].min()
