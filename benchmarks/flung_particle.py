@@ -28,11 +28,10 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 
 CASE = r"""
-import json, math, resource, sys, time
+import json, resource, sys, time
 import numpy as np
 from isph import step
 from isph._jit import set_threads
-from isph.neighbours import neighbour_list
 from isph.operators import FLUID
 from isph.parameters import scene_from_dict
 from isph.simulation import Simulation

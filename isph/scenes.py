@@ -93,15 +93,29 @@ class Flume:
         return np.array([(px, pz, nx, nz, left_u if k == 0 else 0.0)
                          for k, ((px, pz), (nx, nz)) in enumerate(self.half_planes(left_x))])
 
+    def _face_distances(self, x, z):
+        """n . (r - p0) [m] of (x, z) from each face of :meth:`half_planes`, in their order."""
+        x = np.asarray(x, float)
+        z = np.asarray(z, float)
+        return [nx * (x - px) + nz * (z - pz) for (px, pz), (nx, nz) in self.half_planes()]
+
     def signed_distance(self, x, z):
         """Distance from the nearest face [m], positive on the fluid side (exact inside the
         flume, whose fluid region is convex)."""
         x = np.asarray(x, float)
-        z = np.asarray(z, float)
         dist = np.full(x.shape, np.inf)
-        for (px, pz), (nx, nz) in self.half_planes():
-            dist = np.minimum(dist, nx * (x - px) + nz * (z - pz))
+        for d in self._face_distances(x, z):
+            dist = np.minimum(dist, d)
         return dist
+
+    def on_inclined_face(self, x, z):
+        """True where the structure's face is the nearest face of (x, z) [m] (the smallest
+        signed distance; for a solid particle the face it lies behind) and is inclined,
+        0 < theta < 90 degrees: False everywhere in a flat flume and at a vertical wall."""
+        if self.theta is None or abs(self.theta - 0.5 * math.pi) < 1e-9:
+            return np.zeros(np.shape(x), dtype=bool)
+        dist = self._face_distances(x, z)
+        return np.argmin(np.stack(dist), axis=0) == len(dist) - 1
 
     def keep_inside(self, x, z, u, w, movable, left_x=0.0, left_u=0.0):
         """Put ``movable`` particles that crossed a face back, ``clearance`` in front of it

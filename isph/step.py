@@ -45,9 +45,9 @@ One more acts at the contact line (README, "The contact line's suction"):
 ``waterline_walls = "extrapolated"``) holds an extrapolated wall particle of an inclined
 structure face whose solved pressure is below the surface's (P < 0 in the PPE's datum) at the
 surface's pressure, it and its dummies, before the correction (:func:`clipped_suction`,
-:func:`on_inclined_face`). Carried hydrostatically up to a wall particle above the surface
-particles, the extrapolation goes below the surface's pressure: a suction where no water is
-there to exert one. Beside a slope it pulls the water's corner into the face, and the corner
+:meth:`isph.scenes.Flume.on_inclined_face`). Carried hydrostatically up to a wall particle
+above the surface particles, the extrapolation goes below the surface's pressure: a suction
+where no water is there to exert one. Beside a slope it pulls the water's corner into the face, and the corner
 swings along it (the gauge reads up to 0.13 dr low at dr = 0.01 m on 8:1). At a vertical wall
 the same suction holds the top corner particle in place: clipped there, the corner particles
 swap within 10 s, so the end walls and a vertical structure keep it.
@@ -133,9 +133,9 @@ def solver_pressure(state: Particles, surface_head: float) -> np.ndarray:
 
 
 def clipped_suction(pressure, extrapolated, parent):
-    """Hold the extrapolated waterline walls marked in ``extrapolated`` (those of
-    :func:`advance` on an inclined face) and their dummies at P = 0, the surface's pressure in the PPE's datum, where the solve left
-    them below it; in place, and returns how many particles it held. The extrapolation
+    """Hold the extrapolated waterline walls marked in ``extrapolated`` and their dummies at
+    P = 0 [Pa], the surface's pressure in the PPE's datum, where the solve left them below
+    it; in place, and returns how many particles it held. The extrapolation
     (:func:`isph.ppe._extrapolated_wall_rows`) carries the water's pressure hydrostatically
     to the wall's elevation, which above the surface particles is below the surface's: a
     suction that no water is there to exert, and at the contact line it feeds an oscillation
@@ -144,17 +144,6 @@ def clipped_suction(pressure, extrapolated, parent):
     below = extrapolated[parent] & (pressure < 0.0)
     pressure[below] = 0.0
     return int(np.count_nonzero(below))
-
-
-def on_inclined_face(x, z, flume):
-    """True where the structure's face is the nearest face of (x, z) [m] (the most negative
-    signed distance for a solid particle) and is inclined, 0 < theta < 90 degrees: False
-    everywhere in a flat flume and at a vertical wall."""
-    if flume.theta is None or abs(flume.theta - 0.5 * math.pi) < 1e-9:
-        return np.zeros(x.shape, dtype=bool)
-    planes = flume.half_planes()
-    dist = [nx * (x - px) + nz * (z - pz) for (px, pz), (nx, nz) in planes]
-    return np.argmin(np.stack(dist), axis=0) == len(planes) - 1
 
 
 def relaxation_fraction(c: Constants, dt: float) -> float:
@@ -367,9 +356,9 @@ def advance(state: Particles, c: Constants, dt: float, flume: Flume,
                          extrapolated=extrapolated, x=x_star, z=z_star, h=c.h, gravity=c.gravity)
 
     if c.clip_suction_on_slopes and extrapolated is not None:  # 5b. no suction on a slope
-        on_slope = extrapolated.copy()
-        rows = np.flatnonzero(on_slope)
-        on_slope[rows] = on_inclined_face(x_star[rows], z_star[rows], flume)
+        rows = np.flatnonzero(extrapolated)  # a few dozen walls: the face test on those only
+        on_slope = np.zeros_like(extrapolated)
+        on_slope[rows] = flume.on_inclined_face(x_star[rows], z_star[rows])
         clipped_suction(sol.pressure, on_slope, parent)
     # 6. Correction, Eqs. 10 and 16 (doubled on the free surface): u^{n+1} = u* + du**.
     gx, gz = pressure_gradient(x_star, z_star, sol.pressure, rho_star_pair, kind, parent,

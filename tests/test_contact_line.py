@@ -77,7 +77,7 @@ def test_the_suction_is_a_scene_key_and_clipped_only_on_inclined_faces():
     for structure, inclined in (("1:1", True), ("8:1", True), ("vertical", False),
                                 ("none", False)):
         state, flume = build_particles(scene(structure=structure))
-        on = step.on_inclined_face(state.x, state.z, flume)
+        on = flume.on_inclined_face(state.x, state.z)
         walls = state.kind == WALL
         if not inclined:
             assert not on.any()
@@ -127,7 +127,7 @@ def test_the_clip_acts_at_a_slope():
     # that the solve left below the surface's pressure, so the states differ
     kept, clipped, flume = _forty_steps_both_ways(structure="1:1")
     assert not np.array_equal(kept.x, clipped.x)
-    face = (kept.kind == WALL) & step.on_inclined_face(kept.x, kept.z, flume)
+    face = (kept.kind == WALL) & flume.on_inclined_face(kept.x, kept.z)
     assert kept.p[face].min() < 0.0 <= clipped.p[face].min()
 
 
